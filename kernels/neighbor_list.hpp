@@ -1,0 +1,124 @@
+// Verlet list with a skin, full (each pair in both rows) so the force kernel needs no atomics on
+// any backend. The tangential spring of each slot is stored beside it. Rows are sorted by partner
+// index, so the list (and every force sum) is the same on every backend and thread count.
+// Capacity per row is fixed; an overflow is detected by a reduction and the build is retried with
+// a larger capacity, so no pair is ever dropped.
+#pragma once
+#include "kernels/binning.hpp"
+#include "system/system.hpp"
+
+namespace sheardem {
+
+template <class ExecSpace>
+struct NeighborList {
+  using memory_space = typename ExecSpace::memory_space;
+  int capacity = 16;
+  double skin = 0.3;
+  Kokkos::View<int*, memory_space> count;
+  Kokkos::View<int**, memory_space> neighbors;
+  Kokkos::View<double**, memory_space> spring_x, spring_y;
+
+  void allocate(int n) {
+    count = Kokkos::View<int*, memory_space>("sheardem::Neighbor::count", n);
+    neighbors = Kokkos::View<int**, memory_space>("sheardem::Neighbor::neighbors", n, capacity);
+    spring_x = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_x", n, capacity);
+    spring_y = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_y", n, capacity);
+  }
+
+  // Pairs with |r_ij| < r_i + r_j + skin. Springs are left zero (ContactHistory restores them).
+  void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
+    const int n = sys.n;
+    if (count.extent(0) != std::size_t(n)) allocate(n);
+    for (;;) {
+      const int needed = fill(sys, cells, box);
+      if (needed <= capacity) break;
+      capacity = needed + 4;  // grow and retry
+      allocate(n);
+    }
+    sort_rows(n);
+  }
+
+ private:
+  int fill(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
+    auto count_ = count;
+    auto nb = neighbors;
+    auto sx = spring_x;
+    auto sy = spring_y;
+    auto x = sys.x;
+    auto y = sys.y;
+    auto d = sys.diameter;
+    auto cell_off = cells.offset;
+    auto cell_part = cells.particles;
+    const int nc = cells.nc;
+    const double cs = cells.cell;
+    const int cap = capacity;
+    const double skin_ = skin;
+    const Box b = box;
+    // the widest cutoff sets how far in x a row's search must reach
+    int most = 0;
+    Kokkos::parallel_reduce(
+        "sheardem::Neighbor::fill", Kokkos::RangePolicy<ExecSpace>(0, sys.n),
+        KOKKOS_LAMBDA(const int i, int& local_max) {
+          const double xi = x(i), yi = y(i), ri = 0.5 * d(i);
+          const int cy = kmin(int(yi / cs), nc - 1);
+          int k = 0;
+          for (int drow = -1; drow <= 1; ++drow) {
+            int row = cy + drow;
+            double xs = xi;  // where i's neighbours of that row sit in x, LE shift included
+            if (row >= nc) {
+              row -= nc;
+              xs = xi - b.offset;
+            } else if (row < 0) {
+              row += nc;
+              xs = xi + b.offset;
+            }
+            const int c_lo = int(kmath::floor((xs - cs) / cs));
+            const int c_hi = int(kmath::floor((xs + cs) / cs));
+            for (int c = c_lo; c <= c_hi; ++c) {
+              int col = c % nc;
+              if (col < 0) col += nc;
+              const int cell = row * nc + col;
+              for (int s = cell_off(cell); s < cell_off(cell + 1); ++s) {
+                const int j = cell_part(s);
+                if (j == i) continue;
+                double dx = xi - x(j), dy = yi - y(j);
+                b.minimum_image(dx, dy);
+                const double rc = ri + 0.5 * d(j) + skin_;
+                if (dx * dx + dy * dy < rc * rc) {
+                  if (k < cap) {
+                    nb(i, k) = j;
+                    sx(i, k) = 0.0;
+                    sy(i, k) = 0.0;
+                  }
+                  ++k;
+                }
+              }
+            }
+          }
+          count_(i) = k;
+          if (k > local_max) local_max = k;
+        },
+        Kokkos::Max<int>(most));
+    return most;
+  }
+
+  void sort_rows(int n) {
+    auto count_ = count;
+    auto nb = neighbors;
+    Kokkos::parallel_for(
+        "sheardem::Neighbor::sort", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
+          const int m = count_(i);
+          for (int a = 1; a < m; ++a) {  // insertion sort: rows are short
+            const int v = nb(i, a);
+            int b = a - 1;
+            while (b >= 0 && nb(i, b) > v) {
+              nb(i, b + 1) = nb(i, b);
+              --b;
+            }
+            nb(i, b + 1) = v;
+          }
+        });
+  }
+};
+
+}  // namespace sheardem

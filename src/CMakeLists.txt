@@ -1,0 +1,28 @@
+# Library targets. Each folder of src/ is one concern; every .cpp in it is compiled (CONFIGURE_DEPENDS
+# globs, so adding a file needs no CMake edit).
+# sheardem_deck: the deck parser, no Kokkos (built alone by the fuzzer).
+file(GLOB SHEARDEM_DECK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deck/*.cpp)
+add_library(sheardem_deck STATIC ${SHEARDEM_DECK_SOURCES})
+target_include_directories(sheardem_deck PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(sheardem_deck PUBLIC tomlplusplus::tomlplusplus fmt::fmt PRIVATE sheardem_warnings)
+
+# sheardem_io: HDF5 + XDMF files from plain host arrays, no Kokkos.
+file(GLOB SHEARDEM_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+add_library(sheardem_io STATIC ${SHEARDEM_IO_SOURCES})
+target_include_directories(sheardem_io PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(sheardem_io PUBLIC sheardem::hdf5 fmt::fmt PRIVATE sheardem_warnings)
+
+# sheardem_core: system, physics, stages (Kokkos), kernels/ headers.
+file(GLOB SHEARDEM_CORE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/system/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cpp)
+add_library(sheardem_core STATIC ${SHEARDEM_CORE_SOURCES})
+target_include_directories(sheardem_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}
+                           ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(sheardem_core PUBLIC Kokkos::kokkos sheardem_deck sheardem_io fmt::fmt
+                      PRIVATE sheardem_warnings)
+
+file(GLOB SHEARDEM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(sheardem ${SHEARDEM_CLI_SOURCES})
+target_link_libraries(sheardem PRIVATE sheardem_core CLI11::CLI11 sheardem_warnings)
+set_target_properties(sheardem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

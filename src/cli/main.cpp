@@ -1,0 +1,74 @@
+// sheardem: one executable, subcommands per stage.
+//   sheardem run DECK [--set section.key=value ...] [--out DIR] [--restart] [--quiet]
+//   sheardem check DECK [--set ...]      validate and print the resolved deck
+//   sheardem --version
+// Exit status: 0 ok, 2 bad input (deck or command line), 3 the simulation stopped, 1 other errors.
+#include <CLI/CLI.hpp>
+#include <Kokkos_Core.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "deck/deck.hpp"
+#include "sheardem/config.hpp"
+#include "stages/run.hpp"
+#include "stages/simulation.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sheardem: 2D frictional disks under Lees-Edwards shear, and their nonaffine spectra"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("sheardem ") + SHEARDEM_VERSION + " (Kokkos " +
+                                        std::to_string(KOKKOS_VERSION) + ", " + SHEARDEM_BUILD_TYPE + ")");
+  std::string deck_path, out_dir;
+  std::vector<std::string> overrides;
+  bool restart = false, quiet = false;
+
+  auto* run = app.add_subcommand("run", "run the simulation of a deck");
+  run->add_option("deck", deck_path, "input deck (TOML), e.g. inputs/quick.toml")->required();
+  run->add_option("--set", overrides, "override a deck value: section.key=value (repeatable)");
+  run->add_option("--out", out_dir, "output directory (default: output.dir of the deck)");
+  run->add_flag("--restart", restart, "continue from <out>/checkpoint.h5");
+  run->add_flag("--quiet", quiet, "no progress line on stderr");
+
+  auto* check = app.add_subcommand("check", "validate a deck and print it fully resolved");
+  check->add_option("deck", deck_path, "input deck (TOML)")->required();
+  check->add_option("--set", overrides, "override a deck value: section.key=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  sheardem::Params params;
+  try {
+    params = sheardem::load_deck(deck_path, overrides);
+  } catch (const sheardem::DeckError& e) {
+    std::fprintf(stderr, "sheardem: %s\n", e.what());
+    return 2;
+  }
+  const std::string resolved = sheardem::resolved_toml(params);
+  if (*check) {
+    std::fputs(resolved.c_str(), stdout);
+    return 0;
+  }
+
+  Kokkos::ScopeGuard guard(argc, argv);
+  try {
+    sheardem::RunOptions opt;
+    opt.out_dir = out_dir;
+    opt.restart = restart;
+    opt.quiet = quiet;
+    return sheardem::run_simulation(params, resolved, opt);
+  } catch (const sheardem::SimulationError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sheardem: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,72 @@
+// The resolved parameters of one run: what a deck says after defaults, derivations and
+// validation. Plain data, no Kokkos, so the deck parser builds and fuzzes on its own.
+// Units throughout: mass m = 1, mean diameter d_m = 1, time t_m = eta_n / k_n (paper, Sec. II).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sheardem {
+
+struct SystemParams {
+  std::int64_t n_particles = 2048;  // N, even: 50:50 mixture
+  double phi = 0.84;                // area fraction phi0 = sum(pi d_i^2 / 4) / L^2
+  double diameter_ratio = 1.4;      // d_large / d_small
+  std::uint64_t seed = 1;           // initial configuration (host generator, same on every backend)
+  std::int64_t relax_steps = 20000; // max steepest-descent iterations on the initial overlaps
+  double relax_overlap = 0.05;      // stop relaxing when max overlap / d_m < this
+  // derived
+  double d_small = 0, d_large = 0;  // d_m (mean) = 1: d_small = 2 / (1 + ratio)
+  double box_length = 0;            // L
+};
+
+struct ContactParams {
+  double e_n = 0.7;         // normal restitution (gives k_n, eta_n with t_m)
+  double t_m = 1.0;         // time unit eta_n / k_n
+  double k_n = 0, eta_n = 0;  // derived from (e_n, t_m), or given instead of them
+  double kt_over_kn = 1.0;    // k_t / k_n (paper: 1)
+  double etat_over_etan = 1.0;// eta_t / eta_n (paper: 1)
+  double mu = 0.5;          // Coulomb friction coefficient; 0 = frictionless
+  bool rotation = true;     // integrate spins
+  // derived
+  double k_t = 0, eta_t = 0;
+  bool given_stiffness = false;  // true when the deck gave (k_n, eta_n)
+};
+
+struct ShearParams {
+  double rate = 2.5e-5;  // gammadot in 1/t_m
+  bool sllod = false;    // add -gammadot * c_y to the x equation of the peculiar velocity
+};
+
+struct RunParams {
+  double dt = 4e-3;          // time step in t_m
+  double strain = 2.0;       // total strain to reach (used when steps == 0)
+  std::int64_t steps = 0;    // number of steps; 0: derived from strain / (rate * dt)
+  double skin = 0.3;         // Verlet skin in d_m
+  std::int64_t reorder_every = 50;  // spatial reordering every this many neighbour rebuilds (0: never)
+  double progress_seconds = 5.0;    // progress line interval on stderr (0: off)
+  std::string backend = "default";  // "default", "serial", "openmp", "cuda"
+  // derived
+  double dt_max = 0;         // stability bound (documented in deck.cpp)
+  bool given_steps = false;  // true when the deck gave steps > 0 (strain = rate * dt * steps then)
+};
+
+struct OutputParams {
+  std::string dir = "out";
+  std::int64_t timeseries_every = 0;  // steps between time-series rows; 0: auto (~2000 rows)
+  std::int64_t snapshot_every = 0;    // steps between snapshots; 0: none
+  std::vector<double> snapshot_strains;  // extra snapshots at these strains
+  std::int64_t checkpoint_every = 0;  // steps between checkpoints; 0: auto (~10 per run)
+  bool energy_budget = true;          // accumulate shear work and dissipation every step
+};
+
+struct Params {
+  std::string source;  // the deck file it came from
+  SystemParams system;
+  ContactParams contact;
+  ShearParams shear;
+  RunParams run;
+  OutputParams output;
+};
+
+}  // namespace sheardem

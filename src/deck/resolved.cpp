@@ -1,0 +1,142 @@
+// The resolved deck: every input with the value the run used, derived values in check tables,
+// comments with units. Reading it back gives the same Params (tested), so a run's output folder
+// holds everything needed to repeat it.
+#include <fmt/format.h>
+
+#include <string>
+
+#include "deck/deck.hpp"
+#include "deck/format.hpp"
+
+namespace sheardem {
+
+namespace {
+
+using deck::toml_real;
+using deck::toml_reals;
+using deck::toml_string;
+
+class Writer {
+ public:
+  void header(std::string_view name, std::string_view comment) {
+    out_ += fmt::format("\n[{}]  # {}\n", name, comment);
+  }
+  void entry(std::string_view key, const std::string& value, std::string_view comment) {
+    out_ += fmt::format("{:<36}  # {}\n", fmt::format("{} = {}", key, value), comment);
+  }
+  void real(std::string_view key, double x, std::string_view comment) { entry(key, toml_real(x), comment); }
+  void integer(std::string_view key, std::int64_t x, std::string_view comment) {
+    entry(key, fmt::format("{}", x), comment);
+  }
+  void boolean(std::string_view key, bool x, std::string_view comment) {
+    entry(key, x ? "true" : "false", comment);
+  }
+  void line(std::string_view text) { out_ += fmt::format("{}\n", text); }
+  const std::string& text() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+// A comment must stay on its line whatever the deck's file name holds.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+void write_system(Writer& w, const SystemParams& s) {
+  w.header("system", "the packing: N bidisperse disks in a periodic square box");
+  w.integer("n_particles", s.n_particles, "N, even: N/2 small + N/2 large disks");
+  w.real("phi", s.phi, "area fraction sum(pi d_i^2 / 4) / L^2, 0 < phi < 0.95");
+  w.real("diameter_ratio", s.diameter_ratio, "d_large / d_small, 1..3");
+  w.integer("seed", static_cast<std::int64_t>(s.seed), "initial positions (same on every backend)");
+  w.integer("relax_steps", s.relax_steps, "max steepest-descent iterations removing initial overlaps");
+  w.real("relax_overlap", s.relax_overlap, "stop relaxing below this max overlap, in d_m");
+  w.header("system.derived", "checks, computed from the inputs above; delete after editing them");
+  w.real("d_small", s.d_small, "small diameter in d_m: 2 / (1 + diameter_ratio)");
+  w.real("d_large", s.d_large, "large diameter in d_m: diameter_ratio * d_small");
+  w.real("box_length", s.box_length, "L in d_m: sqrt(sum(pi d_i^2 / 4) / phi)");
+}
+
+void write_contact(Writer& w, const ContactParams& c) {
+  w.header("contact", "linear spring-dashpot with Coulomb friction; masses m = 1");
+  const auto write_restitution = [&] {
+    w.real("e_n", c.e_n, "normal restitution coefficient, 0 < e_n < 1");
+    w.real("t_m", c.t_m, "time unit eta_n / k_n (everything else is in units of it)");
+  };
+  const auto write_stiffness = [&] {
+    w.real("k_n", c.k_n, "normal spring constant, in m / t_m^2");
+    w.real("eta_n", c.eta_n, "normal damping, in m / t_m");
+  };
+  // Inputs are the pair the original deck gave; the other pair is a derived check.
+  if (c.given_stiffness)
+    write_stiffness();
+  else
+    write_restitution();
+  w.real("kt_over_kn", c.kt_over_kn, "tangential / normal spring constant, 0..10");
+  w.real("etat_over_etan", c.etat_over_etan, "tangential / normal damping, 0..10");
+  w.real("mu", c.mu, "Coulomb friction coefficient, 0..10 (0: frictionless)");
+  w.boolean("rotation", c.rotation, "integrate the disks' spins");
+  w.header("contact.derived", "checks, computed from the inputs above; delete after editing them");
+  if (c.given_stiffness)
+    write_restitution();
+  else
+    write_stiffness();
+  w.real("k_t", c.k_t, "tangential spring constant kt_over_kn * k_n, in m / t_m^2");
+  w.real("eta_t", c.eta_t, "tangential damping etat_over_etan * eta_n, in m / t_m");
+}
+
+void write_shear(Writer& w, const ShearParams& s) {
+  w.header("shear", "simple shear with Lees-Edwards boundaries");
+  w.real("rate", s.rate, "shear rate gammadot in 1 / t_m, 0..1");
+  w.boolean("sllod", s.sllod, "SLLOD term -gammadot * c_y in the x equation");
+}
+
+void write_run(Writer& w, const RunParams& r) {
+  w.header("run", "integration");
+  w.real("dt", r.dt, "time step in t_m, 0 < dt <= dt_max");
+  // Only the one of strain/steps that the original deck used is an input (else they contradict).
+  if (r.given_steps)
+    w.integer("steps", r.steps, "number of steps");
+  else
+    w.real("strain", r.strain, "total strain to reach");
+  w.real("skin", r.skin, "Verlet skin in d_m, 0.01..2");
+  w.integer("reorder_every", r.reorder_every, "spatial reordering every this many neighbour rebuilds (0: never)");
+  w.real("progress_seconds", r.progress_seconds, "seconds between progress lines on stderr (0: off)");
+  w.entry("backend", toml_string(r.backend), "\"default\", \"serial\", \"openmp\" or \"cuda\"");
+  w.header("run.derived", "checks, computed from the inputs above; delete after editing them");
+  w.real("dt_max", r.dt_max, "stability bound on dt in t_m (docs/deck.md)");
+  if (r.given_steps)
+    w.real("strain", r.strain, "strain reached: rate * dt * steps");
+  else
+    w.integer("steps", r.steps, "number of steps: ceil(strain / (rate * dt))");
+}
+
+void write_output(Writer& w, const OutputParams& o) {
+  w.header("output", "files written by the run");
+  w.entry("dir", toml_string(o.dir), "output folder");
+  w.integer("timeseries_every", o.timeseries_every, "steps between time-series rows");
+  w.integer("snapshot_every", o.snapshot_every, "steps between snapshots (0: none)");
+  w.entry("snapshot_strains", toml_reals(o.snapshot_strains), "extra snapshots at these strains");
+  w.integer("checkpoint_every", o.checkpoint_every, "steps between checkpoints");
+  w.boolean("energy_budget", o.energy_budget, "accumulate shear work and dissipation every step");
+}
+
+}  // namespace
+
+std::string resolved_toml(const Params& p) {
+  Writer w;
+  w.line("# sheardem resolved deck: every input with the value this run used.");
+  w.line(fmt::format("# From: {}", one_line(p.source)));
+  w.line("# Units: mass m = 1, mean diameter d_m = 1, time t_m = eta_n / k_n.");
+  w.line("# The [*.derived] tables are checks: reading this deck verifies them (relative 1e-12).");
+  write_system(w, p.system);
+  write_contact(w, p.contact);
+  write_shear(w, p.shear);
+  write_run(w, p.run);
+  write_output(w, p.output);
+  return w.text();
+}
+
+}  // namespace sheardem

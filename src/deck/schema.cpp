@@ -1,0 +1,41 @@
+#include "deck/schema.hpp"
+
+#include <algorithm>
+
+namespace sheardem::deck {
+
+const std::vector<SectionSchema>& schema() {
+  // [spectrum] and [theory] are reserved for later stages: the sections are accepted, every
+  // key in them is still unknown. Add their keys here when those stages exist.
+  static const std::vector<SectionSchema> sections = {
+      {"system",
+       {"n_particles", "phi", "diameter_ratio", "seed", "relax_steps", "relax_overlap"},
+       {"d_small", "d_large", "box_length"}},
+      {"contact",
+       {"e_n", "t_m", "k_n", "eta_n", "kt_over_kn", "etat_over_etan", "mu", "rotation"},
+       {"k_n", "eta_n", "e_n", "t_m", "k_t", "eta_t"}},
+      {"shear", {"rate", "sllod"}, {}},
+      {"run",
+       {"dt", "strain", "steps", "skin", "reorder_every", "progress_seconds", "backend"},
+       {"dt_max", "steps", "strain"}},
+      {"output",
+       {"dir", "timeseries_every", "snapshot_every", "snapshot_strains", "checkpoint_every",
+        "energy_budget"},
+       {}},
+      {"spectrum", {}, {}},
+      {"theory", {}, {}},
+  };
+  return sections;
+}
+
+const SectionSchema* find_section(std::string_view name) {
+  for (const auto& s : schema())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+bool contains(const std::vector<std::string_view>& names, std::string_view name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+}  // namespace sheardem::deck

@@ -1,0 +1,23 @@
+// The deck's key names, in one place: which sections exist, which keys each accepts, and which
+// keys its [section.derived] check table may hold. Types, defaults and ranges live next to the
+// code that reads them (deck.cpp); docs/deck.md is the user-facing reference.
+#pragma once
+#include <string_view>
+#include <vector>
+
+namespace sheardem::deck {
+
+struct SectionSchema {
+  std::string_view name;
+  std::vector<std::string_view> keys;     // input keys
+  std::vector<std::string_view> derived;  // keys of [name.derived]; empty: no derived table
+};
+
+// Every known section, in the order the resolved deck writes them.
+const std::vector<SectionSchema>& schema();
+const SectionSchema* find_section(std::string_view name);  // nullptr when unknown
+bool contains(const std::vector<std::string_view>& names, std::string_view name);
+
+inline constexpr std::string_view kDerived = "derived";  // name of the derived sub-table
+
+}  // namespace sheardem::deck

@@ -1,0 +1,134 @@
+#include "io/checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+#include "io/atomic_write.hpp"
+#include "io/format_check.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace sheardem::io {
+namespace {
+
+// Plain per-particle double arrays under /particles: dataset name -> member (one table for write
+// and read, so they cannot drift apart).
+const std::pair<const char*, std::vector<double> Checkpoint::*> kParticleDoubles[] = {
+    {"diameter", &Checkpoint::diameter}, {"x", &Checkpoint::x},         {"y", &Checkpoint::y},
+    {"vx", &Checkpoint::vx},             {"vy", &Checkpoint::vy},       {"omega", &Checkpoint::omega},
+    {"fx", &Checkpoint::fx},             {"fy", &Checkpoint::fy},       {"torque", &Checkpoint::torque}};
+
+template <class T>
+void check_length(const std::vector<T>& v, const std::string& name, std::size_t n,
+                  const char* of) {
+  if (v.size() != n)
+    throw std::invalid_argument(
+        fmt::format("checkpoint: '{}' has {} values, '{}' has {}", name, v.size(), of, n));
+}
+
+void check_name(const std::string& name, const char* what) {
+  if (name.empty() || name == "." || name.find('/') != std::string::npos)
+    throw std::invalid_argument(
+        fmt::format("checkpoint: {} name '{}' is empty, '.' or contains '/'", what, name));
+}
+
+void validate(const Checkpoint& c) {
+  const std::size_t n = c.size(), m = c.contacts();
+  check_length(c.species, "species", n, "id");
+  for (const auto& [name, member] : kParticleDoubles) check_length(c.*member, name, n, "id");
+  for (const auto& [name, v] : c.particle_accumulators) {
+    check_name(name, "accumulator");
+    check_length(v, "accumulator " + name, n, "id");
+  }
+  check_length(c.contact_j, "contact_j", m, "contact_i");
+  check_length(c.spring_x, "spring_x", m, "contact_i");
+  check_length(c.spring_y, "spring_y", m, "contact_i");
+  for (const auto& [name, v] : c.scalars) check_name(name, "scalar");
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  validate(c);
+  write_hdf5_atomically(
+      path,
+      [&](H5File& f) {
+        write_format_attrs(f, kCheckpointFormat, kCheckpointFormatVersion);
+        f.write_attr("/", "step", c.step);
+        f.write_attr("/", "time", c.time);
+        f.write_attr("/", "strain", c.strain);
+        f.write_attr("/", "lees_edwards_offset", c.le_offset);
+        f.write_attr("/", "box_length", c.box_length);
+        f.write_attr("/", "n_particles", static_cast<std::int64_t>(c.size()));
+        f.write_attr("/", "n_contacts", static_cast<std::int64_t>(c.contacts()));
+        f.write_attr("/", "deck", c.deck);
+        f.write_1d("/rng_state", c.rng_state);
+        f.write_1d("/particles/id", c.id);
+        f.write_1d("/particles/species", c.species);
+        for (const auto& [name, member] : kParticleDoubles)
+          f.write_1d(std::string("/particles/") + name, c.*member);
+        f.create_group("/accumulators");
+        for (const auto& [name, v] : c.particle_accumulators) f.write_1d("/accumulators/" + name, v);
+        f.write_1d("/contacts/i", c.contact_i);
+        f.write_1d("/contacts/j", c.contact_j);
+        f.write_1d("/contacts/spring_x", c.spring_x);
+        f.write_1d("/contacts/spring_y", c.spring_y);
+        f.create_group("/scalars");
+        for (const auto& [name, value] : c.scalars) f.write_attr("/scalars", name, value);
+      },
+      KeepPrevious::yes);
+}
+
+Checkpoint read_checkpoint_file(const std::string& path) {
+  H5File f = H5File::open_read(path);
+  Checkpoint c;
+  c.format_version = check_format(f, kCheckpointFormat, kCheckpointFormatVersion);
+  c.step = f.read_attr<std::int64_t>("/", "step");
+  c.time = f.read_attr<double>("/", "time");
+  c.strain = f.read_attr<double>("/", "strain");
+  c.le_offset = f.read_attr<double>("/", "lees_edwards_offset");
+  c.box_length = f.read_attr<double>("/", "box_length");
+  c.deck = f.read_string_attr("/", "deck");
+  const auto n_attr = f.read_attr<std::int64_t>("/", "n_particles");
+  const auto m_attr = f.read_attr<std::int64_t>("/", "n_contacts");
+  if (n_attr < 0 || m_attr < 0)
+    hdf5_fail(path, "/", fmt::format("negative n_particles ({}) or n_contacts ({})", n_attr,
+                                     m_attr));
+  const auto n = static_cast<std::size_t>(n_attr), m = static_cast<std::size_t>(m_attr);
+  c.rng_state = f.read_1d<std::uint64_t>("/rng_state");
+  c.id = f.read_1d<std::uint64_t>("/particles/id", n);
+  c.species = f.read_1d<std::int32_t>("/particles/species", n);
+  for (const auto& [name, member] : kParticleDoubles)
+    c.*member = f.read_1d<double>(std::string("/particles/") + name, n);
+  for (const std::string& name : f.children("/accumulators"))
+    c.particle_accumulators[name] = f.read_1d<double>("/accumulators/" + name, n);
+  c.contact_i = f.read_1d<std::uint64_t>("/contacts/i", m);
+  c.contact_j = f.read_1d<std::uint64_t>("/contacts/j", m);
+  c.spring_x = f.read_1d<double>("/contacts/spring_x", m);
+  c.spring_y = f.read_1d<double>("/contacts/spring_y", m);
+  for (const std::string& name : f.attr_names("/scalars"))
+    c.scalars[name] = f.read_attr<double>("/scalars", name);
+  return c;
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::string main_error;
+  try {
+    return read_checkpoint_file(path);
+  } catch (const std::exception& e) {
+    main_error = e.what();
+  }
+  const std::string prev = prev_path(path);
+  std::fprintf(stderr, "sheardem: checkpoint unusable: %s\nsheardem: falling back to %s\n",
+               main_error.c_str(), prev.c_str());
+  try {
+    return read_checkpoint_file(prev);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format(
+        "no usable checkpoint: {}\n  and the previous one: {}", main_error, e.what()));
+  }
+}
+
+}  // namespace sheardem::io

@@ -1,0 +1,403 @@
+#include "io/hdf5_file.hpp"
+
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+namespace sheardem::io {
+namespace {
+
+// Innermost (first recorded) message of the current HDF5 error stack, "" if none.
+std::string hdf5_detail() {
+  std::string detail;
+  auto walk = [](unsigned n, const H5E_error2_t* err, void* out) -> herr_t {
+    if (n == 0 && err->desc) *static_cast<std::string*>(out) = err->desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk, &detail);
+  H5Eclear2(H5E_DEFAULT);
+  return detail;
+}
+
+// Native memory type, standard little-endian file type and class of each supported element type.
+template <class T>
+struct Type;
+template <>
+struct Type<double> {
+  static hid_t mem() { return H5T_NATIVE_DOUBLE; }
+  static hid_t file() { return H5T_IEEE_F64LE; }
+  static constexpr const char* name = "float64";
+};
+template <>
+struct Type<std::int64_t> {
+  static hid_t mem() { return H5T_NATIVE_INT64; }
+  static hid_t file() { return H5T_STD_I64LE; }
+  static constexpr const char* name = "int64";
+};
+template <>
+struct Type<std::int32_t> {
+  static hid_t mem() { return H5T_NATIVE_INT32; }
+  static hid_t file() { return H5T_STD_I32LE; }
+  static constexpr const char* name = "int32";
+};
+template <>
+struct Type<std::uint64_t> {
+  static hid_t mem() { return H5T_NATIVE_UINT64; }
+  static hid_t file() { return H5T_STD_U64LE; }
+  static constexpr const char* name = "uint64";
+};
+
+// "" when a stored type `stored` can be read as T without loss, else what is wrong. Doubles must
+// be stored as 8-byte floats (bit-exact), integers with the same signedness and no more bytes.
+template <class T>
+std::string type_mismatch(hid_t stored) {
+  const H5T_class_t cls = H5Tget_class(stored);
+  const std::size_t size = H5Tget_size(stored);
+  bool ok = false;
+  if constexpr (std::is_floating_point_v<T>) {
+    ok = cls == H5T_FLOAT && size == sizeof(T);
+  } else {
+    const bool stored_signed = H5Tget_sign(stored) == H5T_SGN_2;
+    ok = cls == H5T_INTEGER && stored_signed == std::is_signed_v<T> && size <= sizeof(T);
+  }
+  if (ok) return "";
+  const char* kind = cls == H5T_FLOAT     ? "float"
+                     : cls == H5T_INTEGER ? (H5Tget_sign(stored) == H5T_SGN_2 ? "int" : "uint")
+                     : cls == H5T_STRING  ? "string"
+                                          : "non-numeric";
+  return fmt::format("stored as {}{} ({} bytes), expected {}", kind,
+                     cls == H5T_STRING ? "" : std::to_string(8 * size), size, Type<T>::name);
+}
+
+std::string parent_of(const std::string& object) {
+  const auto slash = object.rfind('/');
+  return slash == 0 || slash == std::string::npos ? "/" : object.substr(0, slash);
+}
+
+std::string shape_text(const std::vector<hsize_t>& dims) {
+  std::string s = "(";
+  for (std::size_t k = 0; k < dims.size(); ++k) s += (k ? ", " : "") + std::to_string(dims[k]);
+  return s + (dims.size() == 1 ? ",)" : ")");
+}
+
+}  // namespace
+
+void hdf5_fail(const std::string& file, const std::string& object, const std::string& what) {
+  const std::string detail = hdf5_detail();
+  throw std::runtime_error(fmt::format("{}: {}: {}{}", file, object.empty() ? "/" : object, what,
+                                       detail.empty() ? "" : " (HDF5: " + detail + ")"));
+}
+
+QuietHdf5::QuietHdf5() {
+  H5Eget_auto2(H5E_DEFAULT, &old_func_, &old_data_);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+QuietHdf5::~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, old_func_, old_data_); }
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    close();
+    id_ = o.id_;
+    closer_ = o.closer_;
+    o.id_ = H5I_INVALID_HID;
+  }
+  return *this;
+}
+
+herr_t Handle::close() {
+  herr_t status = 0;
+  if (id_ >= 0 && closer_) status = closer_(id_);
+  id_ = H5I_INVALID_HID;
+  return status;
+}
+
+// ---- files ------------------------------------------------------------------------------------
+
+H5File::H5File(std::string path, hid_t id) : path_(std::move(path)), file_(id, H5Fclose) {}
+
+H5File H5File::create(const std::string& path) {
+  QuietHdf5 quiet;
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (id < 0) hdf5_fail(path, "/", "cannot create the file");
+  return H5File(path, id);
+}
+
+H5File H5File::open_read(const std::string& path) {
+  QuietHdf5 quiet;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) hdf5_fail(path, "/", "no such file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) hdf5_fail(path, "/", "not an HDF5 file (or truncated)");
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) hdf5_fail(path, "/", "cannot open the file (corrupt or truncated?)");
+  return H5File(path, id);
+}
+
+void H5File::flush() {
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("/", "H5Fflush failed");
+}
+
+void H5File::close() {
+  if (file_.valid() && file_.close() < 0) fail("/", "closing the file failed");
+}
+
+// ---- objects ----------------------------------------------------------------------------------
+
+bool H5File::exists(const std::string& object) const {
+  if (object == "/") return true;
+  // H5Lexists needs every parent to exist, so test the components one by one.
+  for (std::size_t pos = object.find('/', 1);; pos = object.find('/', pos + 1)) {
+    const std::string prefix = object.substr(0, pos);
+    if (H5Lexists(file_.get(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (pos == std::string::npos) return true;
+  }
+}
+
+void H5File::create_group(const std::string& group) {
+  if (exists(group)) return;
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle g(H5Gcreate2(file_.get(), group.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) fail(group, "cannot create the group");
+}
+
+void H5File::ensure_parent(const std::string& dataset) { create_group(parent_of(dataset)); }
+
+Handle H5File::open_object(const std::string& object) const {
+  if (!exists(object)) fail(object, "missing");
+  Handle h(H5Oopen(file_.get(), object.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!h.valid()) fail(object, "cannot open");
+  return h;
+}
+
+Handle H5File::open_dataset(const std::string& dataset) const {
+  if (!exists(dataset)) fail(dataset, "missing dataset");
+  Handle d(H5Dopen2(file_.get(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) fail(dataset, "cannot open the dataset");
+  return d;
+}
+
+std::vector<std::string> H5File::children(const std::string& group) const {
+  Handle g = open_object(group);
+  std::vector<std::string> names;
+  auto collect = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  };
+  if (H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names) < 0)
+    fail(group, "cannot list the group");
+  return names;
+}
+
+std::vector<hsize_t> H5File::shape(const std::string& dataset) const {
+  Handle d = open_dataset(dataset);
+  Handle space(H5Dget_space(d.get()), H5Sclose);
+  const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank < 0) fail(dataset, "cannot read the shape");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+// ---- datasets ---------------------------------------------------------------------------------
+
+void H5File::write_dataset(const std::string& dataset, hid_t mem_type, hid_t file_type, int rank,
+                           const hsize_t* dims, const void* data) {
+  ensure_parent(dataset);
+  Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  if (!space.valid()) fail(dataset, "cannot create the dataspace");
+  Handle d(H5Dcreate2(file_.get(), dataset.c_str(), file_type, space.get(), H5P_DEFAULT,
+                      H5P_DEFAULT, H5P_DEFAULT),
+           H5Dclose);
+  if (!d.valid()) fail(dataset, "cannot create the dataset");
+  hsize_t count = 1;
+  for (int k = 0; k < rank; ++k) count *= dims[k];
+  // An empty vector may have data() == nullptr, which H5Dwrite rejects; nothing to write anyway.
+  if (count > 0 && H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail(dataset, "writing the dataset failed");
+  if (d.close() < 0) fail(dataset, "closing the dataset failed");
+}
+
+template <class T>
+void H5File::write_1d(const std::string& dataset, const std::vector<T>& values) {
+  const hsize_t dims[1] = {values.size()};
+  write_dataset(dataset, Type<T>::mem(), Type<T>::file(), 1, dims, values.data());
+}
+
+template <class T>
+void H5File::write_2d(const std::string& dataset, const std::vector<T>& values, std::size_t rows,
+                      std::size_t cols) {
+  if (values.size() != rows * cols)
+    fail(dataset, fmt::format("{} values for a {} x {} dataset", values.size(), rows, cols));
+  const hsize_t dims[2] = {rows, cols};
+  write_dataset(dataset, Type<T>::mem(), Type<T>::file(), 2, dims, values.data());
+}
+
+template <class T>
+std::vector<T> H5File::read_1d(const std::string& dataset,
+                               std::optional<std::size_t> expected) const {
+  const std::vector<hsize_t> dims = shape(dataset);
+  if (dims.size() != 1 || (expected && dims[0] != *expected))
+    fail(dataset, fmt::format("shape {}, expected ({},)", shape_text(dims),
+                              expected ? std::to_string(*expected) : "n"));
+  Handle d = open_dataset(dataset);
+  Handle type(H5Dget_type(d.get()), H5Tclose);
+  if (const std::string bad = type_mismatch<T>(type.get()); !bad.empty()) fail(dataset, bad);
+  std::vector<T> values(dims[0]);
+  if (!values.empty() &&
+      H5Dread(d.get(), Type<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+    fail(dataset, "reading the dataset failed");
+  return values;
+}
+
+template <class T>
+std::vector<T> H5File::read_2d(const std::string& dataset, std::size_t rows,
+                               std::size_t cols) const {
+  const std::vector<hsize_t> dims = shape(dataset);
+  if (dims.size() != 2 || dims[0] != rows || dims[1] != cols)
+    fail(dataset, fmt::format("shape {}, expected ({}, {})", shape_text(dims), rows, cols));
+  Handle d = open_dataset(dataset);
+  Handle type(H5Dget_type(d.get()), H5Tclose);
+  if (const std::string bad = type_mismatch<T>(type.get()); !bad.empty()) fail(dataset, bad);
+  std::vector<T> values(rows * cols);
+  if (!values.empty() &&
+      H5Dread(d.get(), Type<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+    fail(dataset, "reading the dataset failed");
+  return values;
+}
+
+#define SHEARDEM_IO_INSTANTIATE(T)                                                          \
+  template void H5File::write_1d<T>(const std::string&, const std::vector<T>&);             \
+  template void H5File::write_2d<T>(const std::string&, const std::vector<T>&, std::size_t, \
+                                    std::size_t);                                           \
+  template std::vector<T> H5File::read_1d<T>(const std::string&, std::optional<std::size_t>) \
+      const;                                                                                \
+  template std::vector<T> H5File::read_2d<T>(const std::string&, std::size_t, std::size_t) const;
+SHEARDEM_IO_INSTANTIATE(double)
+SHEARDEM_IO_INSTANTIATE(std::int64_t)
+SHEARDEM_IO_INSTANTIATE(std::int32_t)
+SHEARDEM_IO_INSTANTIATE(std::uint64_t)
+#undef SHEARDEM_IO_INSTANTIATE
+
+// ---- attributes -------------------------------------------------------------------------------
+
+void H5File::write_scalar_attr(const std::string& object, const std::string& name,
+                               hid_t mem_type, hid_t file_type, const void* value) {
+  const std::string where = object + "@" + name;
+  Handle obj = open_object(object);
+  if (H5Aexists(obj.get(), name.c_str()) > 0) H5Adelete(obj.get(), name.c_str());
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle a(H5Acreate2(obj.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose);
+  if (!a.valid()) fail(where, "cannot create the attribute");
+  if (H5Awrite(a.get(), mem_type, value) < 0) fail(where, "writing the attribute failed");
+}
+
+void H5File::write_attr(const std::string& object, const std::string& name, double value) {
+  write_scalar_attr(object, name, Type<double>::mem(), Type<double>::file(), &value);
+}
+void H5File::write_attr(const std::string& object, const std::string& name, std::int64_t value) {
+  write_scalar_attr(object, name, Type<std::int64_t>::mem(), Type<std::int64_t>::file(), &value);
+}
+void H5File::write_attr(const std::string& object, const std::string& name,
+                        std::uint64_t value) {
+  write_scalar_attr(object, name, Type<std::uint64_t>::mem(), Type<std::uint64_t>::file(),
+                    &value);
+}
+void H5File::write_attr(const std::string& object, const std::string& name,
+                        const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  const char* text = value.c_str();
+  write_scalar_attr(object, name, type.get(), type.get(), &text);
+}
+
+Handle H5File::open_attr(const std::string& object, const std::string& name) const {
+  Handle obj = open_object(object);
+  if (H5Aexists(obj.get(), name.c_str()) <= 0) fail(object, "missing attribute '" + name + "'");
+  Handle a(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!a.valid()) fail(object, "cannot open attribute '" + name + "'");
+  return a;
+}
+
+bool H5File::has_attr(const std::string& object, const std::string& name) const {
+  if (!exists(object)) return false;
+  Handle obj = open_object(object);
+  return H5Aexists(obj.get(), name.c_str()) > 0;
+}
+
+std::vector<std::string> H5File::attr_names(const std::string& object) const {
+  Handle obj = open_object(object);
+  std::vector<std::string> names;
+  auto collect = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  };
+  if (H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names) < 0)
+    fail(object, "cannot list the attributes");
+  return names;
+}
+
+AttrKind H5File::attr_kind(const std::string& object, const std::string& name) const {
+  Handle a = open_attr(object, name);
+  Handle type(H5Aget_type(a.get()), H5Tclose);
+  switch (H5Tget_class(type.get())) {
+    case H5T_FLOAT: return AttrKind::floating;
+    case H5T_INTEGER: return AttrKind::integer;
+    case H5T_STRING: return AttrKind::string;
+    default: return AttrKind::other;
+  }
+}
+
+template <class T>
+T H5File::read_attr(const std::string& object, const std::string& name) const {
+  Handle a = open_attr(object, name);
+  Handle type(H5Aget_type(a.get()), H5Tclose);
+  Handle space(H5Aget_space(a.get()), H5Sclose);
+  const std::string where = object + "@" + name;
+  if (const std::string bad = type_mismatch<T>(type.get()); !bad.empty()) fail(where, bad);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) fail(where, "not a scalar");
+  T value{};
+  if (H5Aread(a.get(), Type<T>::mem(), &value) < 0) fail(where, "reading the attribute failed");
+  return value;
+}
+template double H5File::read_attr<double>(const std::string&, const std::string&) const;
+template std::int64_t H5File::read_attr<std::int64_t>(const std::string&,
+                                                      const std::string&) const;
+template std::uint64_t H5File::read_attr<std::uint64_t>(const std::string&,
+                                                        const std::string&) const;
+
+std::string H5File::read_string_attr(const std::string& object, const std::string& name) const {
+  Handle a = open_attr(object, name);
+  Handle type(H5Aget_type(a.get()), H5Tclose);
+  Handle space(H5Aget_space(a.get()), H5Sclose);
+  const std::string where = object + "@" + name;
+  if (H5Tget_class(type.get()) != H5T_STRING) fail(where, "not a string attribute");
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) fail(where, "not a single string");
+  // Read in the stored character set; the memory type only differs in being variable or fixed.
+  Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+  if (H5Tis_variable_str(type.get()) > 0) {
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    char* text = nullptr;
+    if (H5Aread(a.get(), mem.get(), &text) < 0) fail(where, "reading the attribute failed");
+    std::unique_ptr<char, herr_t (*)(void*)> owned(text, H5free_memory);
+    return text ? std::string(text) : std::string();
+  }
+  const std::size_t size = H5Tget_size(type.get());
+  H5Tset_size(mem.get(), size);
+  H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
+  std::string text(size, '\0');
+  if (size > 0 && H5Aread(a.get(), mem.get(), text.data()) < 0)
+    fail(where, "reading the attribute failed");
+  text.resize(std::min(text.find('\0'), text.size()));
+  if (H5Tget_strpad(type.get()) == H5T_STR_SPACEPAD) text.erase(text.find_last_not_of(' ') + 1);
+  return text;
+}
+
+}  // namespace sheardem::io

@@ -1,0 +1,46 @@
+// snapshot_*.h5: one configuration for analysis and visualisation, with an XDMF sidecar
+// (<name>.xmf) so ParaView opens it directly, and a collection .xmf that plays a list of
+// snapshots as an animation. Not for restarting (see checkpoint.hpp). Layout:
+// docs/output-format.md.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sheardem::io {
+
+inline constexpr const char* kSnapshotFormat = "sheardem-snapshot";
+inline constexpr std::int64_t kSnapshotFormatVersion = 1;
+
+struct Snapshot {
+  std::int64_t step = 0;
+  double time = 0;        // t_m
+  double strain = 0;      // accumulated shear strain gammadot * t
+  double le_offset = 0;   // Lees-Edwards image offset in x, in [0, box_length)
+  double box_length = 0;  // L, d_m
+  std::vector<std::uint64_t> id;    // global particle id
+  std::vector<std::int32_t> species;
+  std::vector<double> diameter, x, y;
+  std::vector<double> vx, vy;  // nonaffine (peculiar) velocity: v - gammadot * y * e_x
+  std::vector<double> omega;   // spin
+  std::string deck;            // resolved deck text (TOML)
+  std::size_t size() const { return id.size(); }
+};
+
+// Writes <path> atomically (throws std::invalid_argument if the arrays differ in length), then
+// the sidecar xdmf_sidecar_path(path), which references the .h5 by its file name only, so the
+// pair can be moved together.
+void write_snapshot(const std::string& path, const Snapshot& s);
+Snapshot read_snapshot(const std::string& path);
+
+// "<path without .h5>.xmf" ("<path>.xmf" when path does not end in .h5).
+std::string xdmf_sidecar_path(const std::string& h5_path);
+
+// A temporal collection of snapshots: (time, .h5 file name relative to the .xmf's directory).
+// Reads n_particles from each file; throws if one is missing or not a snapshot.
+void write_snapshot_collection(const std::string& xmf_path,
+                               const std::vector<std::pair<double, std::string>>& snapshots);
+
+}  // namespace sheardem::io

@@ -1,0 +1,153 @@
+// Between a Simulation and the host-side file structs: snapshots, checkpoints, restart.
+#pragma once
+#include <map>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "io/checkpoint.hpp"
+#include "io/snapshot.hpp"
+#include "stages/simulation.hpp"
+
+namespace sheardem {
+
+template <class V>
+auto host_copy(const V& v) {
+  return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+}
+
+template <class V, class T>
+void to_vector(const V& v, std::vector<T>& out) {
+  auto h = host_copy(v);
+  out.resize(h.extent(0));
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = T(h(i));
+}
+
+template <class ExecSpace>
+io::Snapshot make_snapshot(Simulation<ExecSpace>& sim, const std::string& deck) {
+  const auto& s = sim.system();
+  io::Snapshot snap;
+  snap.step = sim.step_count();
+  snap.time = sim.time();
+  snap.strain = sim.strain();
+  snap.le_offset = sim.box().offset;
+  snap.box_length = sim.box().L;
+  to_vector(s.id, snap.id);
+  to_vector(s.species, snap.species);
+  to_vector(s.diameter, snap.diameter);
+  to_vector(s.x, snap.x);
+  to_vector(s.y, snap.y);
+  to_vector(s.vx, snap.vx);
+  to_vector(s.vy, snap.vy);
+  to_vector(s.omega, snap.omega);
+  snap.deck = deck;
+  return snap;
+}
+
+template <class ExecSpace>
+io::Checkpoint make_checkpoint(Simulation<ExecSpace>& sim, const std::string& deck) {
+  auto& s = sim.system();
+  io::Checkpoint c;
+  c.step = sim.step_count();
+  c.time = sim.time();
+  c.strain = sim.strain();
+  c.le_offset = sim.box().offset;
+  c.box_length = sim.box().L;
+  to_vector(s.id, c.id);
+  to_vector(s.species, c.species);
+  to_vector(s.diameter, c.diameter);
+  to_vector(s.x, c.x);
+  to_vector(s.y, c.y);
+  to_vector(s.vx, c.vx);
+  to_vector(s.vy, c.vy);
+  to_vector(s.omega, c.omega);
+  to_vector(s.fx, c.fx);
+  to_vector(s.fy, c.fy);
+  to_vector(s.torque, c.torque);
+  // springs of the current list, keyed by global ids
+  auto& list = sim.neighbors();
+  auto cnt = host_copy(list.count);
+  auto nb = host_copy(list.neighbors);
+  auto lx = host_copy(list.spring_x);
+  auto ly = host_copy(list.spring_y);
+  for (int i = 0; i < s.n; ++i) {
+    for (int k = 0; k < cnt(i); ++k) {
+      if (lx(i, k) == 0.0 && ly(i, k) == 0.0) continue;
+      c.contact_i.push_back(c.id[i]);
+      c.contact_j.push_back(c.id[nb(i, k)]);
+      c.spring_x.push_back(lx(i, k));
+      c.spring_y.push_back(ly(i, k));
+    }
+  }
+  const auto& e = sim.energy();
+  c.scalars = {{"shear_work", e.work},         {"diss_normal", e.diss_normal},
+               {"diss_tangential", e.diss_tangential}, {"diss_sliding", e.diss_sliding},
+               {"kinetic0", e.kinetic0},       {"elastic0", e.elastic0},
+               {"rebuilds", double(sim.rebuilds())}};
+  c.deck = deck;
+  return c;
+}
+
+template <class ExecSpace>
+void restore_checkpoint(Simulation<ExecSpace>& sim, const io::Checkpoint& c) {
+  const auto& p = sim.params();
+  if (std::int64_t(c.size()) != p.system.n_particles || std::abs(c.box_length - p.system.box_length) > 1e-12 * c.box_length)
+    throw std::runtime_error("checkpoint does not match the deck: it has N = " + std::to_string(c.size()) +
+                             ", L = " + std::to_string(c.box_length) + "; the deck has N = " +
+                             std::to_string(p.system.n_particles) + ", L = " + std::to_string(p.system.box_length));
+  HostParticles h;
+  h.id = c.id;
+  h.species.assign(c.species.begin(), c.species.end());
+  h.diameter = c.diameter;
+  h.x = c.x;
+  h.y = c.y;
+  h.vx = c.vx;
+  h.vy = c.vy;
+  h.omega = c.omega;
+  sim.box().offset = c.le_offset;
+  sim.set_particles(h);  // builds a list; forces and springs set below
+  auto& s = sim.system();
+  auto copy = [](auto& view, const std::vector<double>& src) {
+    auto m = Kokkos::create_mirror_view(view);
+    for (std::size_t i = 0; i < src.size(); ++i) m(i) = src[i];
+    Kokkos::deep_copy(view, m);
+  };
+  copy(s.fx, c.fx);
+  copy(s.fy, c.fy);
+  copy(s.torque, c.torque);
+  // springs into history rows, keyed by partner id, in the checkpoint's particle order
+  std::unordered_map<std::uint64_t, int> local;
+  for (std::size_t i = 0; i < c.id.size(); ++i) local[c.id[i]] = int(i);
+  std::vector<int> per(c.id.size(), 0);
+  int most = 0;
+  for (auto gi : c.contact_i) most = std::max(most, ++per[local.at(gi)]);
+  auto& hist = sim.history();
+  hist.capacity = std::max(most + 4, 8);
+  hist.allocate(s.n);
+  auto hc = Kokkos::create_mirror_view(hist.count);
+  auto hp = Kokkos::create_mirror_view(hist.partner);
+  auto hx = Kokkos::create_mirror_view(hist.sx);
+  auto hy = Kokkos::create_mirror_view(hist.sy);
+  Kokkos::deep_copy(hc, 0);
+  for (std::size_t k = 0; k < c.contact_i.size(); ++k) {
+    const int i = local.at(c.contact_i[k]);
+    const int slot = hc(i)++;
+    hp(i, slot) = c.contact_j[k];
+    hx(i, slot) = c.spring_x[k];
+    hy(i, slot) = c.spring_y[k];
+  }
+  Kokkos::deep_copy(hist.count, hc);
+  Kokkos::deep_copy(hist.partner, hp);
+  Kokkos::deep_copy(hist.sx, hx);
+  Kokkos::deep_copy(hist.sy, hy);
+  auto& e = sim.energy();
+  e.work = c.scalars.at("shear_work");
+  e.diss_normal = c.scalars.at("diss_normal");
+  e.diss_tangential = c.scalars.at("diss_tangential");
+  e.diss_sliding = c.scalars.at("diss_sliding");
+  e.kinetic0 = c.scalars.at("kinetic0");
+  e.elastic0 = c.scalars.at("elastic0");
+  sim.set_clock(c.step, std::int64_t(c.scalars.at("rebuilds")));
+  sim.mark_history_loaded();
+}
+
+}  // namespace sheardem

@@ -1,0 +1,223 @@
+#include "stages/run.hpp"
+
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "io/atomic_write.hpp"
+#include "io/checkpoint.hpp"
+#include "io/snapshot.hpp"
+#include "io/timeseries.hpp"
+#include "sheardem/config.hpp"
+#include "stages/restart.hpp"
+#include "stages/simulation.hpp"
+#include "stages/statistics.hpp"
+#include "stages/timeseries_row.hpp"
+
+namespace sheardem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string human_seconds(double s) {
+  if (!(s < 1e9)) return "?";
+  const long v = long(s);
+  if (v >= 3600) return fmt::format("{}h{:02d}m", v / 3600, int(v % 3600 / 60));
+  if (v >= 60) return fmt::format("{}m{:02d}s", v / 60, int(v % 60));
+  return fmt::format("{:.1f}s", s);
+}
+
+template <class ExecSpace>
+class Runner {
+ public:
+  Runner(const Params& p, const std::string& deck, const RunOptions& o)
+      : p_(p), deck_(deck), opt_(o), sim_(p), series_(timeseries_columns()) {
+    dir_ = o.out_dir.empty() ? p.output.dir : o.out_dir;
+  }
+
+  int run() {
+    std::filesystem::create_directories(dir_);
+    io::write_text_atomically(dir_ + "/deck.resolved.toml", deck_);
+    const auto t0 = Clock::now();
+    if (opt_.restart) {
+      restore_checkpoint(sim_, io::read_checkpoint(dir_ + "/checkpoint.h5"));
+      const std::string ts = dir_ + "/timeseries.h5";
+      if (std::filesystem::exists(ts)) {
+        const io::TimeSeries old = io::read_timeseries(ts);
+        keep_rows_up_to(old, double(sim_.step_count()));
+      }
+      fmt::print("restart: step {} strain {:.6g} from {}/checkpoint.h5\n", sim_.step_count(), sim_.strain(), dir_);
+    } else {
+      sim_.initialize();
+      fmt::print("initial state: N = {}, L = {:.6g}, phi = {}, relaxed in {} steepest-descent steps\n",
+                 p_.system.n_particles, p_.system.box_length, p_.system.phi, sim_.relax_steps_done());
+      record_row();
+    }
+    series_.string_attrs["deck"] = deck_;
+    series_.string_attrs["units"] = "m = 1, d_m = 1, t_m = eta_n / k_n; stresses per unit area";
+    series_.double_attrs["k_n"] = p_.contact.k_n;
+    std::vector<double> snap_strains = p_.output.snapshot_strains;
+    std::sort(snap_strains.begin(), snap_strains.end());
+    std::size_t next_snap = 0;
+    while (next_snap < snap_strains.size() && snap_strains[next_snap] < sim_.strain() + 1e-12 && sim_.step_count() > 0)
+      ++next_snap;
+    if (sim_.step_count() == 0 && p_.output.snapshot_every > 0) write_snapshot();
+
+    const std::int64_t total = p_.run.steps, ts_every = p_.output.timeseries_every;
+    const std::int64_t first = sim_.step_count();
+    auto last_progress = Clock::now();
+    const auto loop_start = Clock::now();
+    while (sim_.step_count() < total) {
+      const std::int64_t s = sim_.step_count() + 1;
+      sim_.step(s % ts_every == 0 || s == total);
+      if (s % ts_every == 0 || s == total) record_row();
+      bool snap = p_.output.snapshot_every > 0 && s % p_.output.snapshot_every == 0;
+      while (next_snap < snap_strains.size() && sim_.strain() >= snap_strains[next_snap] - 1e-12) {
+        snap = true;
+        ++next_snap;
+      }
+      if (snap) write_snapshot();
+      if (s % p_.output.checkpoint_every == 0 || s == total) write_checkpoint();
+      if (!opt_.quiet && p_.run.progress_seconds > 0 &&
+          std::chrono::duration<double>(Clock::now() - last_progress).count() >= p_.run.progress_seconds) {
+        last_progress = Clock::now();
+        progress(first, loop_start);
+      }
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - loop_start).count();
+    summary(wall, double(sim_.step_count() - first),
+            std::chrono::duration<double>(Clock::now() - t0).count());
+    return 0;
+  }
+
+ private:
+  void keep_rows_up_to(const io::TimeSeries& old, double step) {
+    const auto& steps = old.column("step");
+    for (std::size_t r = 0; r < old.rows(); ++r) {
+      if (steps[r] > step) break;
+      std::vector<double> row;
+      for (const auto& name : series_.names) row.push_back(old.column(name)[r]);
+      series_.add_row(row);
+    }
+  }
+
+  void record_row() {
+    const Totals t = sim_.totals();
+    const auto& e = sim_.energy();
+    const RowContext c{double(sim_.step_count()), sim_.time(), sim_.strain(), sim_.box().offset,
+                       p_.system.box_length * p_.system.box_length, double(p_.system.n_particles),
+                       double(sim_.rebuilds()), e.work, e.diss_normal, e.diss_tangential, e.diss_sliding,
+                       e.kinetic0, e.elastic0};
+    series_.add_row(timeseries_row(t, c));
+  }
+
+  void write_snapshot() {
+    const auto snap = make_snapshot(sim_, deck_);
+    const std::string name = fmt::format("snapshot_{:09d}.h5", sim_.step_count());
+    io::write_snapshot(dir_ + "/" + name, snap);
+    snapshots_.emplace_back(sim_.time(), name);
+    io::write_snapshot_collection(dir_ + "/snapshots.xmf", snapshots_);
+  }
+
+  void write_checkpoint() {
+    sim_.totals();  // flush the per-particle tallies into the budget (a restart starts from zero)
+    io::write_checkpoint(dir_ + "/checkpoint.h5", make_checkpoint(sim_, deck_));
+    io::write_timeseries(dir_ + "/timeseries.h5", series_);
+    sim_.request_rebuild();  // the restarted run rebuilds here too: identical trajectories
+  }
+
+  void progress(std::int64_t first, Clock::time_point start) {
+    const double el = std::chrono::duration<double>(Clock::now() - start).count();
+    const double done = double(sim_.step_count() - first);
+    const double sps = done / el, left = double(p_.run.steps - sim_.step_count()) / sps;
+    std::fprintf(stderr, "[sheardem] strain %.4f / %.4f  step %lld  %.3g steps/s  %.3g particle-steps/s  ETA %s\n",
+                 sim_.strain(), double(p_.run.steps) * p_.shear.rate * p_.run.dt, (long long)sim_.step_count(), sps,
+                 sps * double(p_.system.n_particles), human_seconds(left).c_str());
+  }
+
+  void summary(double wall, double steps, double total_wall) {
+    const double n = double(p_.system.n_particles);
+    fmt::print("run finished: {} steps in {:.2f} s ({:.3g} steps/s, {:.3g} particle-steps/s; {:.2f} s with set-up)\n",
+               (long long)steps, wall, steps / wall, steps * n / wall, total_wall);
+    const double kn = p_.contact.k_n;
+    const auto win = steady_window(series_.column("strain"));
+    fmt::print("steady state: {} rows with {:.3g} <= strain <= {:.3g} (means +- standard errors of 10 blocks)\n",
+               win.count, win.lo, win.hi);
+    struct Item { const char* col; const char* label; double scale; };
+    const Item items[] = {{"shear_stress", "shear stress / k_n", 1.0 / kn},
+                          {"pressure", "pressure / k_n", 1.0 / kn},
+                          {"friction", "sigma_xy / p", 1.0},
+                          {"temperature", "granular temperature T", 1.0},
+                          {"temperature_rot", "rotational temperature", 1.0},
+                          {"mean_spin", "mean spin", 1.0},
+                          {"coordination", "coordination number Z", 1.0},
+                          {"sliding_fraction", "sliding fraction", 1.0}};
+    for (const auto& it : items) {
+      const auto ms = block_mean(series_.column(it.col), win);
+      std::string label = it.label;
+      if (std::string(it.col) == "mean_spin") label = fmt::format("mean spin (-rate/2 = {:.4g})", -0.5 * p_.shear.rate);
+      fmt::print("  {:<34} {:>13.6g} +- {:.2g}\n", label, ms.mean * it.scale, ms.error * it.scale);
+    }
+    const auto& e = sim_.energy();
+    const auto& res = series_.column("energy_residual");
+    fmt::print("energy budget: shear work {:.6g}, dissipation {:.6g} (normal {:.6g}, tangential {:.6g} of which "
+               "sliding {:.6g}), residual {:.3g} ({:.2g} of the work)\n",
+               e.work, e.diss_normal + e.diss_tangential, e.diss_normal, e.diss_tangential, e.diss_sliding,
+               res.back(), e.work != 0 ? res.back() / e.work : 0.0);
+    fmt::print("output: {}/ (timeseries.h5, checkpoint.h5, deck.resolved.toml{})\n", dir_,
+               snapshots_.empty() ? "" : ", snapshot_*.h5 + snapshots.xmf");
+  }
+
+  Params p_;
+  std::string deck_;
+  RunOptions opt_;
+  std::string dir_;
+  Simulation<ExecSpace> sim_;
+  io::TimeSeries series_;
+  std::vector<std::pair<double, std::string>> snapshots_;
+};
+
+template <class ExecSpace>
+int run_on(const Params& p, const std::string& deck, const RunOptions& o) {
+  fmt::print("{}", build_banner(ExecSpace::name()));
+  Runner<ExecSpace> r(p, deck, o);
+  return r.run();
+}
+
+}  // namespace
+
+std::string build_banner(const std::string& backend) {
+  int threads = 1;
+#ifdef KOKKOS_ENABLE_OPENMP
+  if (backend == "OpenMP") threads = Kokkos::OpenMP().concurrency();
+#endif
+  return fmt::format(
+      "sheardem {} | Kokkos {}.{}.{} | execution space {} ({} threads) | precision double | build {} | {}\n",
+      SHEARDEM_VERSION, KOKKOS_VERSION / 10000, KOKKOS_VERSION / 100 % 100, KOKKOS_VERSION % 100, backend, threads,
+      SHEARDEM_BUILD_TYPE, SHEARDEM_CXX_COMPILER);
+}
+
+int run_simulation(const Params& p, const std::string& deck, const RunOptions& o) {
+  const std::string& b = p.run.backend;
+  if (b == "default") return run_on<Kokkos::DefaultExecutionSpace>(p, deck, o);
+#ifdef KOKKOS_ENABLE_SERIAL
+  if (b == "serial") return run_on<Kokkos::Serial>(p, deck, o);
+#endif
+#ifdef KOKKOS_ENABLE_OPENMP
+  if (b == "openmp") return run_on<Kokkos::OpenMP>(p, deck, o);
+#endif
+#ifdef KOKKOS_ENABLE_CUDA
+  if (b == "cuda") return run_on<Kokkos::Cuda>(p, deck, o);
+#endif
+  throw std::runtime_error("run.backend = \"" + b + "\" is not enabled in this Kokkos build (" + p.source + ")");
+}
+
+}  // namespace sheardem

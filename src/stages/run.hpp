@@ -1,0 +1,22 @@
+// `sheardem run`: the simulation stage with its output (time series, snapshots, checkpoints,
+// progress, summary), on the backend the deck asks for.
+#pragma once
+#include <string>
+
+#include "deck/params.hpp"
+
+namespace sheardem {
+
+struct RunOptions {
+  std::string out_dir;  // overrides output.dir when not empty
+  bool restart = false; // continue from <out>/checkpoint.h5
+  bool quiet = false;   // no progress line
+};
+
+// Returns the process exit status (0 ok). Throws DeckError / SimulationError / runtime_error.
+int run_simulation(const Params& p, const std::string& resolved_deck, const RunOptions& opt);
+
+// One line per fact: execution space, threads, Kokkos version, precision, build type.
+std::string build_banner(const std::string& backend);
+
+}  // namespace sheardem

@@ -1,0 +1,212 @@
+// The simulation stage: frictional disks under Lees-Edwards shear (paper, Sec. II).
+// Simulation<ExecSpace> owns the System and the kernels' state; step() is the algorithm.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "deck/params.hpp"
+#include "kernels/contact_history.hpp"
+#include "kernels/forces.hpp"
+#include "kernels/integrate.hpp"
+#include "kernels/observables.hpp"
+#include "kernels/relax.hpp"
+#include "kernels/reorder.hpp"
+#include "system/initial.hpp"
+
+namespace sheardem {
+
+// A run that cannot go on (non-finite state, lost particle): the message says where and why.
+struct SimulationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Host-side running sums of the energy budget since strain 0.
+struct EnergyBudget {
+  double work = 0, diss_normal = 0, diss_tangential = 0, diss_sliding = 0;
+  double kinetic0 = 0, elastic0 = 0;  // at the start of shear
+};
+
+template <class ExecSpace>
+class Simulation {
+ public:
+  using exec_space = ExecSpace;
+  using host_system = System<Kokkos::DefaultHostExecutionSpace>;
+
+  explicit Simulation(const Params& p) : p_(p) {
+    box_.L = p.system.box_length;
+    box_.rate = p.shear.rate;
+    law_ = ContactLaw{p.contact.k_n, p.contact.eta_n, p.contact.k_t, p.contact.eta_t, p.contact.mu};
+    iopt_ = IntegratorOptions{p.run.dt, p.shear.rate, p.shear.sllod, p.contact.rotation};
+    list_.skin = p.run.skin;
+    cutoff_ = p.system.d_large + p.run.skin;
+    cells_.setup(box_.L, cutoff_);
+  }
+
+  // Random positions (seeded, host generator), then relaxation of the overlaps.
+  void initialize() {
+    Rng rng(p_.system.seed);
+    set_particles(random_configuration(p_.system.n_particles, p_.system.d_small, p_.system.d_large, box_.L, rng));
+    relax_steps_done_ = relax();
+    begin_shear();
+  }
+
+  // Particles given by the caller (tests, restart), velocities included. The neighbour list is
+  // built lazily (begin_shear, or the first step), so the particle order stays the caller's.
+  void set_particles(const HostParticles& h) {
+    const int n = int(h.x.size());
+    sys_.allocate(n);
+    copy_in(sys_.id, h.id);
+    copy_in(sys_.species, h.species);
+    copy_in(sys_.diameter, h.diameter);
+    copy_in(sys_.x, h.x);
+    copy_in(sys_.y, h.y);
+    copy_in(sys_.vx, h.vx);
+    copy_in(sys_.vy, h.vy);
+    copy_in(sys_.omega, h.omega);
+    list_valid_ = false;
+    history_loaded_ = false;
+  }
+
+  // Forces of the current state without advancing the springs (dt = 0) and the energy
+  // references of the budget.
+  void begin_shear() {
+    if (!list_valid_) rebuild();
+    compute_forces(sys_, list_, box_, law_, ForceOptions{0.0, 0.0, false, true});
+    const Totals t = reduce_totals(sys_, true);
+    energy_ = EnergyBudget{};
+    energy_.kinetic0 = kinetic_energy(t);
+    energy_.elastic0 = t.elastic_n + t.elastic_t;
+  }
+
+  // One time step: velocity Verlet for the peculiar velocities with the affine shift.
+  void step(bool tally_instant = false) {
+    const double dgamma = p_.shear.rate * p_.run.dt;
+    kick(sys_, iopt_);                                  // c(t + dt/2)
+    box_.advance(dgamma);                               // Lees-Edwards offset at t + dt
+    const double max_dr2 = drift(sys_, box_, iopt_);    // r(t + dt); the one value read back
+    if (!(max_dr2 < 1e299)) fail("a position or velocity is not finite");
+    dgamma_since_rebuild_ += dgamma;
+    if (force_rebuild_ || 2.0 * std::sqrt(max_dr2) + dgamma_since_rebuild_ * cutoff_ > p_.run.skin) rebuild();
+    compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies
+                   ForceOptions{p_.run.dt, dgamma, p_.output.energy_budget, tally_instant});
+    kick(sys_, iopt_);                                  // c(t + dt)
+    ++step_;
+    strain_ = double(step_) * dgamma;                   // no accumulated rounding
+  }
+
+  // Rebuild the neighbour list (history saved and restored by partner id), reordering the
+  // particles every run.reorder_every rebuilds.
+  void rebuild() {
+    if (list_valid_) history_.save(sys_, list_);
+    else if (!history_loaded_) history_.allocate(sys_.n);  // no springs yet
+    history_loaded_ = false;
+    cells_.build(sys_.x, sys_.y);
+    if (p_.run.reorder_every > 0 && rebuilds_ % p_.run.reorder_every == 0) {
+      const auto perm = reorder_by_cell(sys_, cells_);
+      history_.permute(perm);
+      cells_.build(sys_.x, sys_.y);
+    }
+    list_.build(sys_, cells_, box_);
+    history_.restore(sys_, list_);
+    Kokkos::deep_copy(sys_.drx, 0.0);
+    Kokkos::deep_copy(sys_.dry, 0.0);
+    dgamma_since_rebuild_ = 0.0;
+    force_rebuild_ = false;
+    list_valid_ = true;
+    ++rebuilds_;
+  }
+
+  void request_rebuild() { force_rebuild_ = true; }
+
+  // Sums over the system; flush moves the per-particle cumulative tallies into the budget.
+  Totals totals() {
+    const Totals t = reduce_totals(sys_, true);
+    energy_.work += t.work;
+    energy_.diss_normal += t.diss_n;
+    energy_.diss_tangential += t.diss_t;
+    energy_.diss_sliding += t.diss_s;
+    return t;
+  }
+
+  static double kinetic_energy(const Totals& t) { return 0.5 * (t.mcxx + t.mcyy + t.iww); }
+
+  // accessors
+  const Params& params() const { return p_; }
+  System<ExecSpace>& system() { return sys_; }
+  const System<ExecSpace>& system() const { return sys_; }
+  NeighborList<ExecSpace>& neighbors() { return list_; }
+  ContactHistory<ExecSpace>& history() { return history_; }
+  Box& box() { return box_; }
+  const ContactLaw& law() const { return law_; }
+  std::int64_t step_count() const { return step_; }
+  double strain() const { return strain_; }
+  double time() const { return double(step_) * p_.run.dt; }
+  std::int64_t rebuilds() const { return rebuilds_; }
+  std::int64_t relax_steps_done() const { return relax_steps_done_; }
+  const EnergyBudget& energy() const { return energy_; }
+  EnergyBudget& energy() { return energy_; }
+
+  // restart support
+  void set_clock(std::int64_t step, std::int64_t rebuilds) {
+    step_ = step;
+    rebuilds_ = rebuilds;
+    strain_ = double(step_) * p_.shear.rate * p_.run.dt;
+  }
+  void mark_history_loaded() {
+    history_loaded_ = true;
+    list_valid_ = false;
+    force_rebuild_ = true;
+  }
+
+ private:
+  template <class V, class Vec>
+  static void copy_in(const V& v, const Vec& src) {
+    auto h = Kokkos::create_mirror_view(v);
+    for (std::size_t i = 0; i < src.size(); ++i) h(i) = src[i];
+    Kokkos::deep_copy(v, h);
+  }
+
+  // Steepest descent on the normal spring energy (frictionless, no damping) with a capped
+  // displacement, until the largest overlap is below system.relax_overlap (in d_m) or after
+  // system.relax_steps iterations. Returns the iterations done.
+  std::int64_t relax() {
+    const ContactLaw soft{p_.contact.k_n, 0.0, 0.0, 0.0, 0.0};
+    const double alpha = 0.1 / p_.contact.k_n, cap = 0.05 * p_.system.d_small;
+    std::int64_t it = 0;
+    rebuild();
+    for (; it < p_.system.relax_steps; ++it) {
+      compute_forces(sys_, list_, box_, soft, ForceOptions{0.0, 0.0, false, false});
+      if (it % 100 == 0 && max_overlap(sys_, list_, box_) < p_.system.relax_overlap) break;
+      const double max_dr2 = descend(sys_, box_, alpha, cap);
+      if (!(max_dr2 < 1e299)) fail("relaxation produced a non-finite position");
+      if (2.0 * std::sqrt(max_dr2) > p_.run.skin) rebuild();
+    }
+    rebuild();
+    return it;
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw SimulationError("sheardem: " + what + " at step " + std::to_string(step_) + " (strain " +
+                          std::to_string(strain_) + "); the run stops. Try a smaller run.dt (now " +
+                          std::to_string(p_.run.dt) + ", stability bound " + std::to_string(p_.run.dt_max) + ")");
+  }
+
+  Params p_;
+  System<ExecSpace> sys_;
+  Box box_;
+  CellList<ExecSpace> cells_;
+  NeighborList<ExecSpace> list_;
+  ContactHistory<ExecSpace> history_;
+  ContactLaw law_;
+  IntegratorOptions iopt_;
+  EnergyBudget energy_;
+  double cutoff_ = 0.0;
+  double dgamma_since_rebuild_ = 0.0;
+  double strain_ = 0.0;
+  std::int64_t step_ = 0, rebuilds_ = 0, relax_steps_done_ = 0;
+  bool force_rebuild_ = false, list_valid_ = false, history_loaded_ = false;
+};
+
+}  // namespace sheardem

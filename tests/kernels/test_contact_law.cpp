@@ -1,0 +1,106 @@
+// The contact law alone, on two disks: restitution and duration of a head-on collision, the
+// Coulomb cap, and action = reaction for the tangential force and the torques.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "physics/contact_law.hpp"
+
+namespace {
+using sheardem::ContactInput;
+using sheardem::ContactLaw;
+
+// k_n = eta_n = 0.02545..., the paper's values for e_n = 0.7, t_m = 1 (m = 1, m_eff = 1/2)
+double paper_kn() {
+  const double a = std::pow(M_PI / std::log(0.7), 2) + 1.0;
+  return 2.0 / a;
+}
+
+// Integrate two equal disks (m = 1) along x through a head-on collision with velocity Verlet
+// (forces from half-step velocities, as the simulator does); returns (restitution, duration).
+std::pair<double, double> head_on(const ContactLaw& law, double dt) {
+  double x1 = -0.5005, x2 = 0.5005, v1 = 0.01, v2 = -0.01;  // d = 1, starts just apart
+  double f1 = 0, f2 = 0, t_in = -1, t_out = -1, t = 0;
+  for (int step = 0; step < 10000000; ++step) {
+    v1 += 0.5 * dt * f1;
+    v2 += 0.5 * dt * f2;
+    x1 += v1 * dt;
+    x2 += v2 * dt;
+    t += dt;
+    ContactInput in{x1 - x2, 0.0, 0.5, 0.5, v1 - v2, 0.0, 0.0, 0.0, 0.0, 0.0};
+    const auto out = law.evaluate(in, dt);
+    f1 = out.touching ? out.fx : 0.0;
+    f2 = -f1;
+    if (out.touching && t_in < 0) t_in = t;
+    if (!out.touching && t_in >= 0) {
+      t_out = t;
+      break;
+    }
+    v1 += 0.5 * dt * f1;
+    v2 += 0.5 * dt * f2;
+  }
+  return {(v2 - v1) / 0.02, t_out - t_in};
+}
+
+TEST(ContactLaw, HeadOnRestitutionAndDuration) {
+  const double k = paper_kn();
+  const ContactLaw law{k, k, k, k, 0.5};
+  const auto [e, tc] = head_on(law, 4e-3);
+  EXPECT_NEAR(e, 0.7, 1e-3);
+  // duration pi / sqrt(2k/m - (eta/m)^2) of the damped oscillator with m_eff = 1/2
+  const double omega = std::sqrt(2.0 * k - k * k);
+  EXPECT_NEAR(tc, M_PI / omega, 2 * 4e-3);
+}
+
+TEST(ContactLaw, CoulombCapAndSliding) {
+  const double k = paper_kn();
+  const ContactLaw law{k, k, k, k, 0.5};
+  // overlapping pair (xi = 0.01), large tangential velocity: must slide at |f_t| = mu |f_n|
+  ContactInput in{0.99, 0.0, 0.5, 0.5, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0};
+  const auto out = law.evaluate(in, 4e-3);
+  ASSERT_TRUE(out.touching);
+  EXPECT_TRUE(out.sliding);
+  const double ft = std::abs(out.fy);
+  EXPECT_NEAR(ft, 0.5 * std::abs(out.fn), 1e-15);
+  EXPECT_LT(out.fy, 0.0);  // opposes the relative sliding velocity of i (+y)
+  // spring reset: -k s - eta v_t reproduces the capped force
+  EXPECT_NEAR(-k * out.sy - k * 1.0, out.fy, 1e-15);
+  EXPECT_GT(out.diss_tangential, 0.0);
+  // small tangential velocity: sticks, f_t = -k s - eta v_t
+  ContactInput stick = in;
+  stick.dvy = 1e-4;
+  const auto o2 = law.evaluate(stick, 4e-3);
+  EXPECT_FALSE(o2.sliding);
+  EXPECT_NEAR(o2.fy, -k * (1e-4 * 4e-3) - k * 1e-4, 1e-18);
+}
+
+TEST(ContactLaw, ActionReactionAndTorques) {
+  const double k = paper_kn();
+  const ContactLaw law{k, k, k, k, 0.5};
+  ContactInput ij{0.6, 0.7, 0.45, 0.55, 0.003, -0.002, 0.01, -0.02, 1e-4, -2e-4};
+  // project the spring onto the tangent so both sides start from the same contact state
+  const double r = std::hypot(ij.dx, ij.dy), nx = ij.dx / r, ny = ij.dy / r;
+  const double sn = ij.sx * nx + ij.sy * ny;
+  ij.sx -= sn * nx;
+  ij.sy -= sn * ny;
+  ContactInput ji{-ij.dx, -ij.dy, ij.rj, ij.ri, -ij.dvx, -ij.dvy, ij.wj, ij.wi, -ij.sx, -ij.sy};
+  const auto a = law.evaluate(ij, 4e-3), b = law.evaluate(ji, 4e-3);
+  ASSERT_TRUE(a.touching);
+  EXPECT_EQ(a.fx, -b.fx);  // bitwise: the full list computes every pair twice
+  EXPECT_EQ(a.fy, -b.fy);
+  EXPECT_EQ(a.sx, -b.sx);
+  EXPECT_EQ(a.sy, -b.sy);
+  // torques r_i (n x f_t) on both disks: same sign, in the ratio of the radii
+  EXPECT_NEAR(a.ti / ij.ri, b.ti / ij.rj, 1e-15);
+  EXPECT_NE(a.ti, 0.0);
+}
+
+TEST(ContactLaw, FrictionlessHasNoTangentialForce) {
+  const double k = paper_kn();
+  const ContactLaw law{k, k, k, k, 0.0};
+  ContactInput in{0.99, 0.0, 0.5, 0.5, 0.0, 1.0, 0.3, 0.3, 0.0, 0.0};
+  const auto out = law.evaluate(in, 4e-3);
+  EXPECT_EQ(out.fy, 0.0);
+  EXPECT_EQ(out.ti, 0.0);
+}
+}  // namespace
