@@ -7,6 +7,7 @@
 # SHEARDEM_TEST_BACKEND ("Serial", "OpenMP", ...). OpenMP tests run with SHEARDEM_TEST_THREADS.
 add_library(sheardem_gtest_main STATIC support/gtest_main.cpp)
 target_link_libraries(sheardem_gtest_main PUBLIC GTest::gtest Kokkos::kokkos)
+target_include_directories(sheardem_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 set(_enabled_backends "")
 foreach(_b IN LISTS SHEARDEM_BACKENDS)

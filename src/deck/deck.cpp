@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "deck/format.hpp"
+#include "deck/prescan.hpp"
 #include "deck/schema.hpp"
 #include "deck/suggest.hpp"
 
@@ -191,15 +192,56 @@ class Section {
 
 // ---- TOML text and overrides --------------------------------------------------------------
 
-toml::table parse_toml(const std::string& text, const std::string& source) {
+// "line:column" (1-based) of a byte offset, for messages about raw text.
+std::pair<std::size_t, std::size_t> line_column(std::string_view text, std::size_t offset) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    column = text[i] == '\n' ? 1 : column + 1;
+    line += text[i] == '\n' ? 1 : 0;
+  }
+  return {line, column};
+}
+
+// toml++ parse, its parse_error turned into a DeckError with file:line:column.
+toml::table parse_or_throw(std::string_view text, const std::string& source, std::string_view note) {
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw DeckError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, b.line, b.column,
-                                e.description()),
+    throw DeckError(fmt::format("{}:{}:{}: TOML syntax error: {}{}", source, b.line, b.column,
+                                e.description(), note),
                     "");
   }
+}
+
+// Parse in the three steps of deck/prescan.hpp, so toml++ 3.3 never meets a non-ASCII
+// character where its whitespace test has undefined behaviour.
+toml::table parse_toml(const std::string& text, const std::string& source) {
+  const std::string ascii = deck::ascii_placeholder(text);
+  if (ascii != text)
+    parse_or_throw(ascii, source,
+                   fmt::format(" (where '{}' may stand for a non-ASCII character: those are "
+                               "allowed only inside strings and comments)",
+                               deck::kPlaceholder));
+  if (const auto bad = deck::unsafe_non_ascii(text)) {
+    const auto [line, column] = line_column(text, *bad);
+    throw DeckError(fmt::format("{}:{}:{}: TOML syntax error: non-ASCII character right after a "
+                                "line-ending backslash (toml++ 3.3 cannot read it; escape it as "
+                                "\\uXXXX)",
+                                source, line, column),
+                    "");
+  }
+  return parse_or_throw(text, source, "");
+}
+
+// True when toml++ may safely parse `text` (deck/prescan.hpp), which must then be valid TOML.
+bool safe_for_toml(const std::string& text) {
+  try {
+    static_cast<void>(toml::parse(deck::ascii_placeholder(text)));  // only whether it parses
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+  return !deck::unsafe_non_ascii(text);
 }
 
 std::string trim(std::string_view s) {
@@ -223,10 +265,13 @@ std::vector<std::string> split_path(std::string_view path) {
 // The value of an override as a TOML value; text that is not one (a bare word like `serial`
 // or a path like `out/x`) is taken as a string.
 toml::table override_value(const std::string& value) {
-  try {
-    toml::table t = toml::parse("k = " + value);
-    if (t.size() == 1 && t.contains("k")) return t;
-  } catch (const toml::parse_error&) {
+  const std::string line = "k = " + value;
+  if (safe_for_toml(line)) {
+    try {
+      toml::table t = toml::parse(line);
+      if (t.size() == 1 && t.contains("k")) return t;
+    } catch (const toml::parse_error&) {
+    }
   }
   toml::table t;
   t.insert("k", value);

@@ -16,13 +16,18 @@ namespace {
 // Plain per-particle double arrays under /particles: dataset name -> member (one table for write
 // and read, so they cannot drift apart).
 const std::pair<const char*, std::vector<double> Checkpoint::*> kParticleDoubles[] = {
-    {"diameter", &Checkpoint::diameter}, {"x", &Checkpoint::x},         {"y", &Checkpoint::y},
-    {"vx", &Checkpoint::vx},             {"vy", &Checkpoint::vy},       {"omega", &Checkpoint::omega},
-    {"fx", &Checkpoint::fx},             {"fy", &Checkpoint::fy},       {"torque", &Checkpoint::torque}};
+    {"diameter", &Checkpoint::diameter},
+    {"x", &Checkpoint::x},
+    {"y", &Checkpoint::y},
+    {"vx", &Checkpoint::vx},
+    {"vy", &Checkpoint::vy},
+    {"omega", &Checkpoint::omega},
+    {"fx", &Checkpoint::fx},
+    {"fy", &Checkpoint::fy},
+    {"torque", &Checkpoint::torque}};
 
 template <class T>
-void check_length(const std::vector<T>& v, const std::string& name, std::size_t n,
-                  const char* of) {
+void check_length(const std::vector<T>& v, const std::string& name, std::size_t n, const char* of) {
   if (v.size() != n)
     throw std::invalid_argument(
         fmt::format("checkpoint: '{}' has {} values, '{}' has {}", name, v.size(), of, n));
@@ -70,7 +75,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         for (const auto& [name, member] : kParticleDoubles)
           f.write_1d(std::string("/particles/") + name, c.*member);
         f.create_group("/accumulators");
-        for (const auto& [name, v] : c.particle_accumulators) f.write_1d("/accumulators/" + name, v);
+        for (const auto& [name, v] : c.particle_accumulators)
+          f.write_1d("/accumulators/" + name, v);
         f.write_1d("/contacts/i", c.contact_i);
         f.write_1d("/contacts/j", c.contact_j);
         f.write_1d("/contacts/spring_x", c.spring_x);
@@ -94,8 +100,8 @@ Checkpoint read_checkpoint_file(const std::string& path) {
   const auto n_attr = f.read_attr<std::int64_t>("/", "n_particles");
   const auto m_attr = f.read_attr<std::int64_t>("/", "n_contacts");
   if (n_attr < 0 || m_attr < 0)
-    hdf5_fail(path, "/", fmt::format("negative n_particles ({}) or n_contacts ({})", n_attr,
-                                     m_attr));
+    hdf5_fail(path, "/",
+              fmt::format("negative n_particles ({}) or n_contacts ({})", n_attr, m_attr));
   const auto n = static_cast<std::size_t>(n_attr), m = static_cast<std::size_t>(m_attr);
   c.rng_state = f.read_1d<std::uint64_t>("/rng_state");
   c.id = f.read_1d<std::uint64_t>("/particles/id", n);
@@ -126,8 +132,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   try {
     return read_checkpoint_file(prev);
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format(
-        "no usable checkpoint: {}\n  and the previous one: {}", main_error, e.what()));
+    throw std::runtime_error(
+        fmt::format("no usable checkpoint: {}\n  and the previous one: {}", main_error, e.what()));
   }
 }
 

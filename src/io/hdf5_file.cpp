@@ -93,11 +93,20 @@ void hdf5_fail(const std::string& file, const std::string& object, const std::st
                                        detail.empty() ? "" : " (HDF5: " + detail + ")"));
 }
 
+namespace {
+int quiet_depth = 0;
+H5E_auto2_t saved_func = nullptr;
+void* saved_data = nullptr;
+}  // namespace
+
 QuietHdf5::QuietHdf5() {
-  H5Eget_auto2(H5E_DEFAULT, &old_func_, &old_data_);
+  if (quiet_depth++ > 0) return;
+  H5Eget_auto2(H5E_DEFAULT, &saved_func, &saved_data);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
-QuietHdf5::~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, old_func_, old_data_); }
+QuietHdf5::~QuietHdf5() {
+  if (--quiet_depth == 0) H5Eset_auto2(H5E_DEFAULT, saved_func, saved_data);
+}
 
 Handle& Handle::operator=(Handle&& o) noexcept {
   if (this != &o) {
@@ -391,12 +400,11 @@ std::string H5File::read_string_attr(const std::string& object, const std::strin
   }
   const std::size_t size = H5Tget_size(type.get());
   H5Tset_size(mem.get(), size);
-  H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
+  H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);  // HDF5 converts space padding to NULs
   std::string text(size, '\0');
   if (size > 0 && H5Aread(a.get(), mem.get(), text.data()) < 0)
     fail(where, "reading the attribute failed");
   text.resize(std::min(text.find('\0'), text.size()));
-  if (H5Tget_strpad(type.get()) == H5T_STR_SPACEPAD) text.erase(text.find_last_not_of(' ') + 1);
   return text;
 }
 

@@ -19,17 +19,15 @@ namespace sheardem::io {
 [[noreturn]] void hdf5_fail(const std::string& file, const std::string& object,
                             const std::string& what);
 
-// Switches off HDF5's automatic error printing for its lifetime, restores the previous handler.
+// Switches off HDF5's automatic error printing while any QuietHdf5 lives; the last one to go
+// restores the caller's handler (counted, so lifetimes need not nest). Not thread-safe, like the
+// serial HDF5 library itself.
 class QuietHdf5 {
  public:
   QuietHdf5();
   ~QuietHdf5();
   QuietHdf5(const QuietHdf5&) = delete;
   QuietHdf5& operator=(const QuietHdf5&) = delete;
-
- private:
-  H5E_auto2_t old_func_ = nullptr;
-  void* old_data_ = nullptr;
 };
 
 // Owns one hid_t and closes it with the matching H5?close.
@@ -55,7 +53,7 @@ class Handle {
 enum class AttrKind { floating, integer, string, other };
 
 // One open HDF5 file. Object names are absolute paths ("/particles/position"); parent groups of
-// a dataset are created on demand.
+// a dataset are created on demand. Neither copyable nor movable: open it in the scope that uses it.
 class H5File {
  public:
   static H5File create(const std::string& path);     // truncates an existing file

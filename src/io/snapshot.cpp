@@ -44,11 +44,20 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -100,7 +109,8 @@ std::string xdmf_document(const std::string& body) {
 
 std::string xdmf_sidecar_path(const std::string& h5_path) {
   const std::string ext = ".h5";
-  if (h5_path.size() > ext.size() && h5_path.compare(h5_path.size() - ext.size(), ext.size(), ext) == 0)
+  if (h5_path.size() > ext.size() &&
+      h5_path.compare(h5_path.size() - ext.size(), ext.size(), ext) == 0)
     return h5_path.substr(0, h5_path.size() - ext.size()) + ".xmf";
   return h5_path + ".xmf";
 }
@@ -173,10 +183,10 @@ void write_snapshot_collection(const std::string& xmf_path,
     const auto n = f.read_attr<std::int64_t>("/", "n_particles");
     grids += xdmf_grid(h5_name, static_cast<std::size_t>(n), time, "      ");
   }
-  write_text_atomically(
-      xmf_path, xdmf_document("    <Grid Name=\"snapshots\" GridType=\"Collection\" "
-                              "CollectionType=\"Temporal\">\n" +
-                              grids + "    </Grid>\n"));
+  write_text_atomically(xmf_path,
+                        xdmf_document("    <Grid Name=\"snapshots\" GridType=\"Collection\" "
+                                      "CollectionType=\"Temporal\">\n" +
+                                      grids + "    </Grid>\n"));
 }
 
 }  // namespace sheardem::io

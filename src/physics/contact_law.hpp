@@ -39,7 +39,7 @@ struct ContactOutput {
   double vn = 0;             // normal relative velocity
   double diss_normal = 0;    // energy dissipated this step, by the normal dashpot
   double diss_tangential = 0;// by the tangential dashpot and sliding (sliding included)
-  double diss_sliding = 0;   // of which by the spring reset at sliding
+  double diss_sliding = 0;   // of which on a sliding step (the whole tangential part then)
   bool sliding = false;
 };
 
@@ -81,8 +81,7 @@ struct ContactLaw {
       const double ft2 = ftx * ftx + fty * fty;
       const double cap = mu * kmath::fabs(out.fn);
       if (ft2 > cap * cap) {
-        const double e_trial = 0.5 * k_t * (sx * sx + sy * sy);
-        const double scale = cap / kmath::sqrt(ft2);
+          const double scale = cap / kmath::sqrt(ft2);
         ftx *= scale;
         fty *= scale;
         if (k_t > 0.0) {
@@ -90,10 +89,10 @@ struct ContactLaw {
           sy = -(fty + eta_t * vty) / k_t;
         }
         out.sliding = true;
-        out.diss_sliding = e_trial - 0.5 * k_t * (sx * sx + sy * sy);
       }
       // work done on the contact by the relative motion minus the change of spring energy
       out.diss_tangential = -(ftx * vtx + fty * vty) * dt - (0.5 * k_t * (sx * sx + sy * sy) - e_old);
+      if (out.sliding) out.diss_sliding = out.diss_tangential;
       out.sx = sx;
       out.sy = sy;
       fx += ftx;

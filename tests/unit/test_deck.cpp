@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "deck/deck.hpp"
+#include "deck/prescan.hpp"
 #include "deck/suggest.hpp"
 
 namespace sheardem {
@@ -359,6 +360,28 @@ TEST(DeckResolved, ShippedDecksLoadAndRoundTrip) {
 
 TEST(DeckResolved, MissingFileIsADeckError) {
   EXPECT_THROW(load_deck("/nonexistent/deck.toml"), DeckError);
+}
+
+// ---- toml++ 3.3 guard (deck/prescan.hpp) ------------------------------------------------
+
+TEST(DeckPrescan, NonAsciiOutsideStringsIsASyntaxError) {
+  expect_error("[output]\ndir = \"x\"\xcd\xa7\n", "", {"deck.toml:2:10", "non-ASCII"});
+  expect_error("\xcc\xaa", "", {"deck.toml:1:1", "non-ASCII"});  // marzer/tomlplusplus#295
+  expect_error("s = \"\"\"\\\n\xc2\xa7\"\"\"\n", "", {"deck.toml:2:1", "backslash"});  // #190
+  // toml++ scans a bare value ahead regardless of quotes (found by scripts/fuzz-deck).
+  expect_error("[system]\nphi = 0jjj.'\xc6\xa0'\n", "", {"deck.toml:2", "non-ASCII"});
+  expect_error("x = 1[\"\xc6\xa0\"\n", "", {"deck.toml:1"});
+  // Non-ASCII inside strings and comments, a BOM, quotes closing multi-line strings: all fine.
+  const Params p = parse_deck(
+      "\xEF\xBB\xBF# caf\xc3\xa9 \xcd\xa7\n[output] # \xc2\xa7\ndir = \"caf\xc3\xa9/\xcd\xa7\"\n"
+      "[run]\nbackend = '''default'''\n",
+      "d");
+  EXPECT_EQ(p.output.dir, "caf\xc3\xa9/\xcd\xa7");
+  EXPECT_EQ(deck::unsafe_non_ascii("a = \"\"\"x\"\"\"\"\"\nb = '''y''''' \xc2\xa7"), 28u);
+  EXPECT_EQ(deck::unsafe_non_ascii("a = \"\"\"x\\\n  y\xc2\xa7\"\"\"\nb = 'q\xc2\xa7'"), std::nullopt);
+  EXPECT_EQ(deck::unsafe_non_ascii("a = \"\\\"\xc2\xa7\""), std::nullopt);  // escaped quote
+  // An override value that is not safe TOML is taken as a string.
+  EXPECT_EQ(parse_deck("", "d", {"output.dir=x\xcd\xa7"}).output.dir, "x\xcd\xa7");
 }
 
 // ---- suggestions --------------------------------------------------------------------------

@@ -59,10 +59,9 @@ std::uint64_t bits(double v) {
 // Values that a lossy path (text, float32, conversion) would change.
 std::vector<double> tricky(std::size_t n, double shift = 0) {
   using L = std::numeric_limits<double>;
-  std::vector<double> v = {0.0,         -0.0,        L::denorm_min(), -L::denorm_min(),
-                           L::min(),    L::max(),    -L::max(),       L::epsilon(),
-                           1.0 / 3.0,   1e300,       -2.5e-310,       L::infinity(),
-                           -L::infinity(), L::quiet_NaN()};
+  std::vector<double> v = {0.0,       -0.0,          L::denorm_min(), -L::denorm_min(), L::min(),
+                           L::max(),  -L::max(),     L::epsilon(),    1.0 / 3.0,        1e300,
+                           -2.5e-310, L::infinity(), -L::infinity(),  L::quiet_NaN()};
   std::vector<double> out(n);
   for (std::size_t i = 0; i < n; ++i)
     out[i] = i < v.size() ? v[i] : 0.1 * static_cast<double>(i) + shift;
@@ -218,7 +217,8 @@ std::string error_of(const std::function<void()>& f) {
 // the HDF5 file next to it: the dataset exists with exactly those dimensions. Returns the
 // "file:/dataset" strings.
 std::vector<std::string> check_data_items(const std::string& xml, const std::string& dir) {
-  const std::regex item_re(R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*Format="HDF">([^<:]+):([^<]+)</DataItem>)re");
+  const std::regex item_re(
+      R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*Format="HDF">([^<:]+):([^<]+)</DataItem>)re");
   std::vector<std::string> refs;
   for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item_re);
        it != std::sregex_iterator(); ++it) {
@@ -401,9 +401,8 @@ TEST_F(IoTest, SnapshotXdmfSidecarIsWellFormedAndReferencesTheData) {
   EXPECT_NE(xml.find("AttributeType=\"Vector\""), std::string::npos);
   const std::vector<std::string> refs = check_data_items(xml, dir_.string());
   const std::string f = "snapshot_000010.h5:/particles/";
-  EXPECT_EQ(refs, (std::vector<std::string>{f + "position", f + "id", f + "species",
-                                            f + "diameter", f + "nonaffine_velocity",
-                                            f + "spin"}));
+  EXPECT_EQ(refs, (std::vector<std::string>{f + "position", f + "id", f + "species", f + "diameter",
+                                            f + "nonaffine_velocity", f + "spin"}));
   EXPECT_EQ(xdmf_sidecar_path("a/b.dat"), "a/b.dat.xmf");
 }
 
@@ -423,8 +422,9 @@ TEST_F(IoTest, SnapshotCollectionListsEverySnapshotWithItsTime) {
                         "<Time Value=\"0.20000000000000001\"/>", "NumberOfElements=\"7\""})
     EXPECT_NE(xml.find(t), std::string::npos) << t;
   list.emplace_back(0.3, "snapshot_missing.h5");
-  EXPECT_NE(error_of([&] { write_snapshot_collection(path("snapshots.xmf"), list); })
-                .find("snapshot_missing.h5: /: no such file"),
+  EXPECT_NE(error_of([&] {
+              write_snapshot_collection(path("snapshots.xmf"), list);
+            }).find("snapshot_missing.h5: /: no such file"),
             std::string::npos);
   EXPECT_EQ(slurp(path("snapshots.xmf")), xml);  // the failed rewrite left the old one
 }
@@ -518,8 +518,16 @@ TEST_F(IoTest, ClearErrorsForMissingGarbageAndWrongFormatFiles) {
   EXPECT_EQ(error_of([&] { read_snapshot(missing); }), missing + ": /: no such file");
   const std::string garbage = path("garbage.h5");
   std::ofstream(garbage) << "not hdf5";
+  ::testing::internal::CaptureStderr();
   EXPECT_NE(error_of([&] { read_timeseries(garbage); }).find(garbage + ": /: not an HDF5 file"),
             std::string::npos);
+  EXPECT_NE(error_of([&] { H5File::create(path("no/such/dir.h5")); }).find("cannot create"),
+            std::string::npos);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");  // no HDF5-DIAG error stack dump
+  H5E_auto2_t handler = nullptr;
+  void* data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+  EXPECT_NE(handler, nullptr);  // and the caller's handler is back
   const std::string snap = path("snapshot.h5");
   write_snapshot(snap, make_snapshot(3, 0));
   EXPECT_EQ(error_of([&] { read_checkpoint_file(snap); }),

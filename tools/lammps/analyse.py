@@ -7,7 +7,7 @@ SMIN < strain < SMAX (default 1 < strain < 2) and prints, for each observable,
 
   * per seed: the time mean and its standard error from blocking
     (Flyvbjerg-Petersen: halve the series repeatedly, SE at each level =
-    std(block means)/sqrt(n_blocks - 1); the largest SE over the levels that
+    std(block means, ddof=1)/sqrt(n_blocks); the largest SE over the levels that
     still have >= MIN_BLOCKS blocks is taken, a conservative plateau estimate);
   * combined: the mean over seeds and SE = std(seed means, ddof=1)/sqrt(S)
     (for one seed, the blocking SE of that seed).

@@ -1,0 +1,93 @@
+// Hard cases, each a short bounded run: the run completes with finite state, or stops with a
+// SimulationError that says why. Never a NaN run, never a lost particle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "support/fixtures.hpp"
+
+namespace {
+using namespace sheardem;
+using Exec = TEST_EXECSPACE;
+
+void expect_sane(Simulation<Exec>& sim) {
+  const HostParticles h = test::host_particles(sim);
+  const double L = sim.box().L;
+  ASSERT_EQ(h.x.size(), std::size_t(sim.params().system.n_particles));
+  for (std::size_t i = 0; i < h.x.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(h.vx[i]) && std::isfinite(h.vy[i]) && std::isfinite(h.omega[i])) << i;
+    ASSERT_TRUE(h.x[i] >= 0 && h.x[i] < L && h.y[i] >= 0 && h.y[i] < L) << "particle " << i << " left the box";
+  }
+}
+
+struct Case {
+  const char* name;
+  const char* toml;
+  int steps;
+};
+
+class HardCase : public ::testing::TestWithParam<Case> {};
+
+TEST_P(HardCase, CompletesOrStopsClearly) {
+  const Case c = GetParam();
+  const Params p = test::deck(std::string("[system]\nn_particles = 256\n") + c.toml);
+  Simulation<Exec> sim(p);
+  try {
+    sim.initialize();
+    for (int s = 0; s < c.steps; ++s) sim.step(s % 100 == 0);
+    expect_sane(sim);
+    const Totals t = sim.totals();
+    EXPECT_TRUE(std::isfinite(t.pxx + t.pyy + t.mcxx));
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("step"), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, HardCase,
+    ::testing::Values(Case{"phi090", "phi = 0.90\n[run]\ndt = 0.02\n", 2000},
+                      Case{"phi070", "phi = 0.70\n[run]\ndt = 0.02\n", 2000},
+                      Case{"slow", "[shear]\nrate = 2.5e-7\n[run]\ndt = 0.02\n", 2000},
+                      Case{"fast", "[shear]\nrate = 2.5e-2\n[run]\ndt = 0.02\n", 4000},
+                      Case{"heavy_overlap", "phi = 0.88\nrelax_steps = 0\n[run]\ndt = 0.02\n", 2000},
+                      Case{"near_dt_limit", "[run]\ndt = 1.7\n", 2000}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// Lees-Edwards offset after a total strain of 20 and of 1e4 (many wraps): same physics as the
+// offset reduced modulo L, run on without trouble.
+class LargeStrain : public ::testing::TestWithParam<double> {};
+
+TEST_P(LargeStrain, OffsetStaysValid) {
+  const double strain = GetParam();
+  const Params p = test::deck("[system]\nn_particles = 256\n[shear]\nrate = 2.5e-3\n[run]\ndt = 0.02\n");
+  Simulation<Exec> sim(p);
+  sim.initialize();
+  const double dgamma = p.shear.rate * p.run.dt;
+  const auto steps = std::int64_t(strain / dgamma);
+  for (std::int64_t s = 0; s < steps / 1000; ++s) sim.box().advance(1000 * dgamma);  // as 1000-step jumps
+  sim.set_clock(steps, 0);
+  EXPECT_NEAR(sim.strain(), strain, dgamma);
+  const double L = sim.box().L;
+  EXPECT_GE(sim.box().offset, 0.0);
+  EXPECT_LT(sim.box().offset, L);
+  const double expected = std::fmod(double(steps / 1000) * 1000 * dgamma * L, L);
+  const double gap = std::abs(sim.box().offset - expected);
+  EXPECT_LT(std::min(gap, L - gap), 1e-6 * L);  // equal modulo L
+  sim.request_rebuild();
+  for (int s = 0; s < 2000; ++s) sim.step();
+  expect_sane(sim);
+}
+
+INSTANTIATE_TEST_SUITE_P(Strains, LargeStrain, ::testing::Values(20.0, 1e4));
+
+TEST(HardCase, DtAboveTheStabilityBoundIsRejectedWithTheBound) {
+  try {
+    test::deck("[run]\ndt = 2.5\n");
+    FAIL() << "dt = 2.5 accepted";
+  } catch (const DeckError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("dt"), std::string::npos) << m;
+    EXPECT_NE(m.find("1.8"), std::string::npos) << m;  // the computed bound, ~1.87 t_m
+  }
+}
+}  // namespace
