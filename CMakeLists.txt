@@ -13,7 +13,6 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FeatureSummary)
 option(SHEARDEM_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SHEARDEM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
-option(SHEARDEM_FUZZ "Build the libFuzzer target for the deck parser (clang)" OFF)
 option(SHEARDEM_REQUIRE_ALL "Require every optional dependency (CI)" OFF)
 set(SHEARDEM_BACKENDS "Serial;OpenMP" CACHE STRING
     "Host backends the tests are compiled for (subset of Serial;OpenMP; CUDA builds add Cuda)")
