@@ -54,6 +54,8 @@ void compute_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>&
           in.wj = w(j);
           in.sx = lsx(i, k);
           in.sy = lsy(i, k);
+          const double rsum = in.ri + in.rj;
+          if (in.dx * in.dx + in.dy * in.dy >= rsum * rsum && in.sx == 0.0 && in.sy == 0.0) continue;  // apart
           const ContactOutput c = cl.evaluate(in, o.dt);
           lsx(i, k) = c.sx;
           lsy(i, k) = c.sy;

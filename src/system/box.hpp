@@ -22,7 +22,13 @@ struct Box {
       dy += L;
       dx += offset;
     }
-    dx -= L * kmath::floor(dx / L + 0.5);
+    dx -= L * nearest_integer(dx / L);
+  }
+
+  // Round half away from zero by truncation: antisymmetric (n(-a) = -n(a)) and inline on every
+  // target (floor/rint are library calls on baseline x86-64).
+  KOKKOS_INLINE_FUNCTION static double nearest_integer(double a) {
+    return double(static_cast<long long>(a + (a >= 0.0 ? 0.5 : -0.5)));
   }
 
   // Wrap a position into [0, L)^2. Crossing y changes x by the offset; the peculiar velocity is
