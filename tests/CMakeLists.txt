@@ -26,6 +26,8 @@ function(sheardem_test_env _test _backend)
   if(_backend STREQUAL "OpenMP")
     set_property(TEST ${_test} APPEND PROPERTY ENVIRONMENT
                  "OMP_NUM_THREADS=${SHEARDEM_TEST_THREADS}" "OMP_PROC_BIND=false")
+    # ctest -j must not run another test beside it: oversubscribed OpenMP barriers crawl
+    set_property(TEST ${_test} PROPERTY PROCESSORS ${SHEARDEM_TEST_THREADS})
   else()
     set_property(TEST ${_test} APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1")
   endif()
