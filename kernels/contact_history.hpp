@@ -87,7 +87,7 @@ struct ContactHistory {
         });
   }
 
- private:
+  // (public: CUDA's extended lambdas may not sit in private member functions)
   int save_pass(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) {
     auto cnt = count;
     auto pid = partner;

@@ -38,7 +38,7 @@ struct NeighborList {
     sort_rows(n);
   }
 
- private:
+  // (public: CUDA's extended lambdas may not sit in private member functions)
   int fill(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
     auto count_ = count;
     auto nb = neighbors;

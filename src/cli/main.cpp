@@ -1,6 +1,7 @@
 // sheardem: one executable, subcommands per stage.
 //   sheardem run DECK [--set section.key=value ...] [--out DIR] [--restart] [--quiet]
 //   sheardem check DECK [--set ...]      validate and print the resolved deck
+//   sheardem spectrum ..., sheardem theory ...   (registered by their stages, src/cli/commands.hpp)
 //   sheardem --version
 // Exit status: 0 ok, 2 bad input (deck or command line), 3 the simulation stopped, 1 other errors.
 #include <CLI/CLI.hpp>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/commands.hpp"
 #include "deck/deck.hpp"
 #include "sheardem/config.hpp"
 #include "stages/run.hpp"
@@ -37,11 +39,28 @@ int main(int argc, char** argv) {
   check->add_option("deck", deck_path, "input deck (TOML)")->required();
   check->add_option("--set", overrides, "override a deck value: section.key=value (repeatable)");
 
+  const sheardem::cli::Command stages[] = {sheardem::cli::add_spectrum_command(app),
+                                           sheardem::cli::add_theory_command(app)};
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
+  }
+
+  for (const auto& stage : stages) {
+    if (!*stage.app) continue;
+    Kokkos::ScopeGuard guard(argc, argv);
+    try {
+      return stage.run();
+    } catch (const sheardem::DeckError& e) {
+      std::fprintf(stderr, "sheardem: %s\n", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "sheardem: error: %s\n", e.what());
+      return 1;
+    }
   }
 
   sheardem::Params params;

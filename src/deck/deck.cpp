@@ -600,6 +600,8 @@ Params parse_deck(const std::string& toml_text, const std::string& source,
   p.shear = read_shear(shear);
   p.run = read_run(section(ctx, root, "run"), shear, p.contact, p.shear.rate);
   p.output = read_output(section(ctx, root, "output"), p.run.steps);
+  // [spectrum]: read here by the spectrum stage
+  // [theory]: read here by the theory stage
   check_all_derived(ctx, root, p);
   return p;
 }

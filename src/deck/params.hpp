@@ -60,6 +60,9 @@ struct OutputParams {
   bool energy_budget = true;          // accumulate shear work and dissipation every step
 };
 
+// [spectrum]: SpectrumParams here (spectrum stage)
+// [theory]: TheoryParams here (theory stage)
+
 struct Params {
   std::string source;  // the deck file it came from
   SystemParams system;
@@ -67,6 +70,8 @@ struct Params {
   ShearParams shear;
   RunParams run;
   OutputParams output;
+  // [spectrum]: member here
+  // [theory]: member here
 };
 
 }  // namespace sheardem

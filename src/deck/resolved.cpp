@@ -136,6 +136,8 @@ std::string resolved_toml(const Params& p) {
   write_shear(w, p.shear);
   write_run(w, p.run);
   write_output(w, p.output);
+  // [spectrum]: written here by the spectrum stage
+  // [theory]: written here by the theory stage
   return w.text();
 }
 

@@ -22,8 +22,8 @@ const std::vector<SectionSchema>& schema() {
        {"dir", "timeseries_every", "snapshot_every", "snapshot_strains", "checkpoint_every",
         "energy_budget"},
        {}},
-      {"spectrum", {}, {}},
-      {"theory", {}, {}},
+      {"spectrum", {}, {}},  // [spectrum]: keys here
+      {"theory", {}, {}},    // [theory]: keys here
   };
   return sections;
 }

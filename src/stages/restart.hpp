@@ -83,6 +83,7 @@ io::Checkpoint make_checkpoint(Simulation<ExecSpace>& sim, const std::string& de
                {"diss_tangential", e.diss_tangential}, {"diss_sliding", e.diss_sliding},
                {"kinetic0", e.kinetic0},       {"elastic0", e.elastic0},
                {"rebuilds", double(sim.rebuilds())}};
+  c.rng_state.assign(sim.rng().state().begin(), sim.rng().state().end());
   c.deck = deck;
   return c;
 }
@@ -146,6 +147,7 @@ void restore_checkpoint(Simulation<ExecSpace>& sim, const io::Checkpoint& c) {
   e.diss_sliding = c.scalars.at("diss_sliding");
   e.kinetic0 = c.scalars.at("kinetic0");
   e.elastic0 = c.scalars.at("elastic0");
+  if (c.rng_state.size() == 4) sim.rng().set_state({c.rng_state[0], c.rng_state[1], c.rng_state[2], c.rng_state[3]});
   sim.set_clock(c.step, std::int64_t(c.scalars.at("rebuilds")));
   sim.mark_history_loaded();
 }

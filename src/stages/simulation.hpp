@@ -46,8 +46,8 @@ class Simulation {
 
   // Random positions (seeded, host generator), then relaxation of the overlaps.
   void initialize() {
-    Rng rng(p_.system.seed);
-    set_particles(random_configuration(p_.system.n_particles, p_.system.d_small, p_.system.d_large, box_.L, rng));
+    rng_ = Rng(p_.system.seed);
+    set_particles(random_configuration(p_.system.n_particles, p_.system.d_small, p_.system.d_large, box_.L, rng_));
     relax_steps_done_ = relax();
     begin_shear();
   }
@@ -147,6 +147,7 @@ class Simulation {
   std::int64_t relax_steps_done() const { return relax_steps_done_; }
   const EnergyBudget& energy() const { return energy_; }
   EnergyBudget& energy() { return energy_; }
+  Rng& rng() { return rng_; }
 
   // restart support
   void set_clock(std::int64_t step, std::int64_t rebuilds) {
@@ -202,6 +203,7 @@ class Simulation {
   ContactLaw law_;
   IntegratorOptions iopt_;
   EnergyBudget energy_;
+  Rng rng_{1};  // the run's generator (initial state today); checkpointed
   double cutoff_ = 0.0;
   double dgamma_since_rebuild_ = 0.0;
   double strain_ = 0.0;

@@ -1,0 +1,18 @@
+// Subcommands of the sheardem executable beyond run/check: each stage registers its own in its own
+// file (src/cli/<stage>_command.cpp), so stages never edit main.cpp.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace sheardem::cli {
+
+struct Command {
+  CLI::App* app = nullptr;   // the subcommand, to test whether it was chosen
+  std::function<int()> run;  // called with Kokkos initialised; returns the exit status
+};
+
+Command add_spectrum_command(CLI::App& parent);  // src/cli/spectrum_command.cpp
+Command add_theory_command(CLI::App& parent);    // src/cli/theory_command.cpp
+
+}  // namespace sheardem::cli
