@@ -55,12 +55,12 @@ endif()
 sheardem_dependency_result(HDF5 HDF5_FOUND libhdf5-dev "HDF5 time series, snapshots, checkpoints")
 
 # FFTW3 (spectrum stage)
-sheardem_dependency(FFTW "FFT" OFF)
+sheardem_dependency(FFTW "FFT" ON)
 find_package(FFTW3 QUIET)
 sheardem_dependency_result(FFTW FFTW3_FOUND libfftw3-dev "FFTs of the fast spectrum path")
 
 # Eigen (theory stage)
-sheardem_dependency(EIGEN "dense eigenproblems" OFF)
+sheardem_dependency(EIGEN "dense eigenproblems" ON)
 find_package(Eigen3 3.3 CONFIG QUIET)
 sheardem_dependency_result(EIGEN Eigen3_FOUND libeigen3-dev "dense eigenproblems of the theory stage")
 
@@ -74,7 +74,7 @@ sheardem_dependency(BENCHMARK "benchmarks" OFF)
 find_package(benchmark CONFIG QUIET)
 sheardem_dependency_result(BENCHMARK benchmark_FOUND libbenchmark-dev "benchmarks")
 
-foreach(_core TOMLPP CLI11 FMT HDF5)
+foreach(_core TOMLPP CLI11 FMT HDF5 FFTW EIGEN)
   if(NOT SHEARDEM_ENABLE_${_core})
     message(FATAL_ERROR "sheardem cannot build without ${_core}")
   endif()

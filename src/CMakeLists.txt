@@ -15,11 +15,12 @@ target_link_libraries(sheardem_io PUBLIC sheardem::hdf5 fmt::fmt PRIVATE shearde
 # sheardem_core: system, physics, stages (Kokkos), kernels/ headers.
 file(GLOB SHEARDEM_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/system/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/spectrum/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/theory/*.cpp)
 add_library(sheardem_core STATIC ${SHEARDEM_CORE_SOURCES})
 target_include_directories(sheardem_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}
                            ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(sheardem_core PUBLIC Kokkos::kokkos sheardem_deck sheardem_io fmt::fmt
+target_link_libraries(sheardem_core PUBLIC Kokkos::kokkos sheardem_deck sheardem_io fmt::fmt FFTW3::fftw3 Eigen3::Eigen
                       PRIVATE sheardem_warnings)
 
 file(GLOB SHEARDEM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
