@@ -42,20 +42,22 @@ void compute_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>&
         ContactInput in;
         in.ri = 0.5 * d(i);
         in.wi = w(i);
+        const double xi = x(i), yi = y(i), vxi = vx(i), vyi = vy(i);
         for (int k = 0; k < ncount(i); ++k) {
           const int j = nb(i, k);
-          in.dx = x(i) - x(j);
-          in.dy = y(i) - y(j);
+          in.dx = xi - x(j);
+          in.dy = yi - y(j);
           b.minimum_image(in.dx, in.dy);
           in.rj = 0.5 * d(j);
-          // full velocities: peculiar parts plus the mean-flow difference rate * dy e_x
-          in.dvx = (vx(i) - vx(j)) + b.rate * in.dy;
-          in.dvy = vy(i) - vy(j);
-          in.wj = w(j);
           in.sx = lsx(i, k);
           in.sy = lsy(i, k);
           const double rsum = in.ri + in.rj;
-          if (in.dx * in.dx + in.dy * in.dy >= rsum * rsum && in.sx == 0.0 && in.sy == 0.0) continue;  // apart
+          // most slots are pairs apart with no spring: nothing to do, nothing to write
+          if (in.dx * in.dx + in.dy * in.dy >= rsum * rsum && in.sx == 0.0 && in.sy == 0.0) continue;
+          // full velocities: peculiar parts plus the mean-flow difference rate * dy e_x
+          in.dvx = (vxi - vx(j)) + b.rate * in.dy;
+          in.dvy = vyi - vy(j);
+          in.wj = w(j);
           const ContactOutput c = cl.evaluate(in, o.dt);
           lsx(i, k) = c.sx;
           lsy(i, k) = c.sy;

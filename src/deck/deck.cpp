@@ -519,6 +519,37 @@ OutputParams read_output(const Section& s, std::int64_t steps) {
   return o;
 }
 
+// [spectrum]: the E(k) sampling of the spectrum stage (docs/spectrum.md). grid or k_max (not
+// both): grid = 2 ceil(k_max L / (2 pi)). every = 0: ~100 samples in the strain window.
+SpectrumParams read_spectrum(const Section& s, const Params& p) {
+  SpectrumParams q;
+  q.enabled = s.boolean("enabled", q.enabled);
+  if (s.has("grid") && s.has("k_max")) contradiction(s, "grid", "k_max", "either grid or k_max");
+  q.grid = s.integer("grid", q.grid, closed(2, 4096));
+  if (q.grid % 2 != 0) s.fail("grid", "must be even", "an even integer in [2, 4096]");
+  if (s.has("k_max")) {
+    const double k_max = s.real("k_max", 0, above(0));
+    const double n = 2.0 * std::ceil(k_max * p.system.box_length / (2.0 * kPi) * (1 - kDerivedTolerance));
+    if (!(n <= 4096)) s.fail("k_max", fmt::format("needs a grid of {} > 4096 points per axis", n), "k_max <= 2048 (2 pi / L)");
+    q.grid = std::max<std::int64_t>(2, static_cast<std::int64_t>(n));
+  }
+  q.method = s.text("method", q.method, {"fast", "exact"});
+  q.tolerance = s.real("tolerance", q.tolerance, closed(1e-14, 1e-1));
+  q.strain_min = s.real("strain_min", q.strain_min, at_least(0));
+  q.strain_max = s.real("strain_max", q.strain_max, at_least(0));
+  if (q.strain_max < q.strain_min)
+    s.fail("strain_max", fmt::format("below strain_min = {}", q.strain_min), "strain_max >= strain_min");
+  q.every = s.integer("every", 0, at_least(0));
+  if (q.every == 0) {
+    const double per_strain = p.shear.rate > 0 ? 1.0 / (p.shear.rate * p.run.dt) : 0.0;
+    const double window = p.shear.rate > 0 ? (q.strain_max - q.strain_min) * per_strain
+                                           : static_cast<double>(p.run.steps);
+    q.every = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::min(window / 100.0, 1e12)));
+  }
+  q.file = s.text("file", q.file);
+  return q;
+}
+
 // [section.derived] tables (written by resolved_toml) are checks, not inputs: each value given
 // must equal the one derived here.
 void check_derived(const Section& d, const std::vector<std::pair<std::string_view, double>>& values) {
@@ -601,6 +632,7 @@ Params parse_deck(const std::string& toml_text, const std::string& source,
   p.run = read_run(section(ctx, root, "run"), shear, p.contact, p.shear.rate);
   p.output = read_output(section(ctx, root, "output"), p.run.steps);
   // [spectrum]: read here by the spectrum stage
+  p.spectrum = read_spectrum(section(ctx, root, "spectrum"), p);
   // [theory]: read here by the theory stage
   check_all_derived(ctx, root, p);
   return p;

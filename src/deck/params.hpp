@@ -61,6 +61,16 @@ struct OutputParams {
 };
 
 // [spectrum]: SpectrumParams here (spectrum stage)
+struct SpectrumParams {
+  bool enabled = false;        // sample E(k) in-situ during the run
+  std::int64_t grid = 64;      // k-grid points per axis (even); k_max = pi grid / L
+  std::string method = "fast"; // "fast" (NUFFT) or "exact" (direct sum)
+  double tolerance = 1e-6;     // requested relative error of the fast path
+  double strain_min = 1.0;     // sample in strain_min <= strain <= strain_max (paper: 1 < strain < 2)
+  double strain_max = 2.0;
+  std::int64_t every = 0;      // steps between samples; 0: auto (~100 samples in the window)
+  std::string file = "spectrum.h5";  // written into output.dir
+};
 // [theory]: TheoryParams here (theory stage)
 
 struct Params {
@@ -71,6 +81,7 @@ struct Params {
   RunParams run;
   OutputParams output;
   // [spectrum]: member here
+  SpectrumParams spectrum;
   // [theory]: member here
 };
 

@@ -123,6 +123,19 @@ void write_output(Writer& w, const OutputParams& o) {
   w.boolean("energy_budget", o.energy_budget, "accumulate shear work and dissipation every step");
 }
 
+// [spectrum]: the section of the spectrum stage
+void write_spectrum(Writer& w, const SpectrumParams& q) {
+  w.header("spectrum", "E(k) of the nonaffine velocities (docs/spectrum.md)");
+  w.boolean("enabled", q.enabled, "sample E(k) during the run");
+  w.integer("grid", q.grid, "k-grid points per axis (even)");
+  w.entry("method", toml_string(q.method), "\"fast\" (NUFFT) or \"exact\" (direct sum)");
+  w.real("tolerance", q.tolerance, "requested relative error of the fast path");
+  w.real("strain_min", q.strain_min, "first strain sampled");
+  w.real("strain_max", q.strain_max, "last strain sampled");
+  w.integer("every", q.every, "steps between samples");
+  w.entry("file", toml_string(q.file), "output file in output.dir");
+}
+
 }  // namespace
 
 std::string resolved_toml(const Params& p) {
@@ -137,6 +150,7 @@ std::string resolved_toml(const Params& p) {
   write_run(w, p.run);
   write_output(w, p.output);
   // [spectrum]: written here by the spectrum stage
+  write_spectrum(w, p.spectrum);
   // [theory]: written here by the theory stage
   return w.text();
 }

@@ -22,7 +22,9 @@ const std::vector<SectionSchema>& schema() {
        {"dir", "timeseries_every", "snapshot_every", "snapshot_strains", "checkpoint_every",
         "energy_budget"},
        {}},
-      {"spectrum", {}, {}},  // [spectrum]: keys here
+      {"spectrum",  // [spectrum]: keys here
+       {"enabled", "grid", "k_max", "method", "tolerance", "strain_min", "strain_max", "every", "file"},
+       {}},
       {"theory", {}, {}},    // [theory]: keys here
   };
   return sections;
