@@ -525,13 +525,13 @@ SpectrumParams read_spectrum(const Section& s, const Params& p) {
   SpectrumParams q;
   q.enabled = s.boolean("enabled", q.enabled);
   if (s.has("grid") && s.has("k_max")) contradiction(s, "grid", "k_max", "either grid or k_max");
-  q.grid = s.integer("grid", q.grid, closed(2, 4096));
-  if (q.grid % 2 != 0) s.fail("grid", "must be even", "an even integer in [2, 4096]");
+  q.grid = s.integer("grid", q.grid, closed(4, 4096));
+  if (q.grid % 2 != 0) s.fail("grid", "must be even", "an even integer in [4, 4096]");
   if (s.has("k_max")) {
     const double k_max = s.real("k_max", 0, above(0));
     const double n = 2.0 * std::ceil(k_max * p.system.box_length / (2.0 * kPi) * (1 - kDerivedTolerance));
     if (!(n <= 4096)) s.fail("k_max", fmt::format("needs a grid of {} > 4096 points per axis", n), "k_max <= 2048 (2 pi / L)");
-    q.grid = std::max<std::int64_t>(2, static_cast<std::int64_t>(n));
+    q.grid = std::max<std::int64_t>(4, static_cast<std::int64_t>(n));
   }
   q.method = s.text("method", q.method, {"fast", "exact"});
   q.tolerance = s.real("tolerance", q.tolerance, closed(1e-14, 1e-1));
@@ -544,10 +544,47 @@ SpectrumParams read_spectrum(const Section& s, const Params& p) {
     const double per_strain = p.shear.rate > 0 ? 1.0 / (p.shear.rate * p.run.dt) : 0.0;
     const double window = p.shear.rate > 0 ? (q.strain_max - q.strain_min) * per_strain
                                            : static_cast<double>(p.run.steps);
-    q.every = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::min(window / 100.0, 1e12)));
+    q.every = std::max<std::int64_t>(1, std::llround(std::min(window / 100.0, 1e12)));
   }
   q.file = s.text("file", q.file);
   return q;
+}
+
+// [theory]: the closure and k-grid of the theory stage (docs/theory.md). The given-coefficient
+// keys belong to closure = "given" only (and p0, p_phi, p_theta, eta0 are then required).
+TheoryParams read_theory(const Section& s, const Params& p) {
+  TheoryParams t;
+  t.closure = s.text("closure", t.closure, {"jenkins_richman", "garzo_dufty", "given"});
+  t.contact = s.text("contact", t.contact, {"none", "frictional"});
+  t.mu_c = s.real("mu_c", t.mu_c, closed(0, 10));
+  t.phi0 = s.real("phi0", p.system.phi, open(0, 1));
+  t.eps = s.real("eps", p.shear.rate, closed(0, 1));
+  t.theta0 = s.real("theta0", t.theta0, at_least(0));
+  t.a0_over_kn = s.real("a0_over_kn", t.a0_over_kn, at_least(0));
+  t.phi_c = s.real("phi_c", t.phi_c, open(0, 1));
+  t.phi_inf = s.real("phi_inf", t.phi_inf, open(0, 1));
+  if (!(t.phi_inf > t.phi_c)) s.fail("phi_inf", fmt::format("not above phi_c = {}", t.phi_c), "phi_c < phi_inf < 1");
+  const bool given = t.closure == "given";
+  const std::pair<std::string_view, double*> coefficients[] = {
+      {"p0", &t.p0}, {"p_phi", &t.p_phi}, {"p_theta", &t.p_theta}, {"eta0", &t.eta0},
+      {"eta_phi", &t.eta_phi}, {"eta_theta", &t.eta_theta}, {"xi0", &t.xi0},
+      {"kappa0", &t.kappa0}, {"omega_phi", &t.omega_phi}, {"omega_theta", &t.omega_theta}};
+  for (const auto& [key, value] : coefficients) {
+    if (!given && s.has(key)) s.fail(key, "a given coefficient needs closure = \"given\"", "closure = \"given\"");
+    *value = s.real(key, 0.0, Range{});
+  }
+  if (given) {
+    for (std::string_view key : {"p0", "p_phi", "p_theta", "eta0"})
+      if (!s.has(key)) s.fail(key, fmt::format("missing {}: closure = \"given\" needs p0, p_phi, p_theta and eta0", key));
+    if (!(t.p0 * t.p_theta + t.phi0 * t.phi0 * t.p_phi > 0))
+      s.fail("p_phi", "J^2 = p0 p_theta + phi0^2 p_phi must be > 0 (C9)", "p0 p_theta + phi0^2 p_phi > 0");
+    if (!(t.eta0 > 0)) s.fail("eta0", "out of range", "eta0 > 0");
+  }
+  t.box_length = s.real("box_length", p.system.box_length, above(0));
+  t.n_modes = s.integer("n_modes", t.n_modes, closed(1, 2048));
+  t.fd_step = s.real("fd_step", t.fd_step, closed(1e-10, 1e-2));
+  t.file = s.text("file", t.file);
+  return t;
 }
 
 // [section.derived] tables (written by resolved_toml) are checks, not inputs: each value given
@@ -634,6 +671,7 @@ Params parse_deck(const std::string& toml_text, const std::string& source,
   // [spectrum]: read here by the spectrum stage
   p.spectrum = read_spectrum(section(ctx, root, "spectrum"), p);
   // [theory]: read here by the theory stage
+  p.theory = read_theory(section(ctx, root, "theory"), p);
   check_all_derived(ctx, root, p);
   return p;
 }

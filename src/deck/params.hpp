@@ -72,6 +72,25 @@ struct SpectrumParams {
   std::string file = "spectrum.h5";  // written into output.dir
 };
 // [theory]: TheoryParams here (theory stage)
+// The continuum-model closure and k-grid of `sheardem theory` (docs/theory.md). phi0, eps and
+// box_length default to system.phi, shear.rate (eps = gammadot t_m) and system.box_length, so a
+// simulation's resolved deck gives the theory of that run.
+struct TheoryParams {
+  std::string closure = "jenkins_richman";  // kinetic part: "jenkins_richman", "garzo_dufty", "given"
+  std::string contact = "none";             // contact part: "none" (option A), "frictional" (B)
+  double mu_c = 0.3;         // option B: eta_con = mu_c p_con / eps
+  double phi0 = 0;           // homogeneous area fraction (derived default: system.phi)
+  double eps = 0;            // scaled shear rate gammadot t_m (derived default: shear.rate)
+  double theta0 = 0;         // homogeneous temperature; 0: from eps^2 eta = chi
+  double a0_over_kn = 3.25e-2, phi_inf = 0.9, phi_c = 0.8;  // p_con (paper, Sec. III)
+  // closure = "given": the coefficients of L(k) themselves (B4-B9), unscaled
+  double p0 = 0, p_phi = 0, p_theta = 0, eta0 = 0, eta_phi = 0, eta_theta = 0, xi0 = 0,
+         kappa0 = 0, omega_phi = 0, omega_theta = 0;
+  double box_length = 0;     // L of the lab-frame k-grid k = 2 pi n / L (default: system.box_length)
+  std::int64_t n_modes = 32; // |n_x|, |n_y| <= n_modes
+  double fd_step = 1e-5;     // relative step of the k_y derivative in Pi (D7)
+  std::string file = "theory.h5";  // written into output.dir
+};
 
 struct Params {
   std::string source;  // the deck file it came from
@@ -83,6 +102,7 @@ struct Params {
   // [spectrum]: member here
   SpectrumParams spectrum;
   // [theory]: member here
+  TheoryParams theory;
 };
 
 }  // namespace sheardem

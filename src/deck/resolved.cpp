@@ -136,6 +136,36 @@ void write_spectrum(Writer& w, const SpectrumParams& q) {
   w.entry("file", toml_string(q.file), "output file in output.dir");
 }
 
+// [theory]: the section of the theory stage (phi0, eps, box_length written as resolved)
+void write_theory(Writer& w, const TheoryParams& t) {
+  w.header("theory", "hydrodynamic modes of the continuum model (docs/theory.md)");
+  w.entry("closure", toml_string(t.closure), "\"jenkins_richman\", \"garzo_dufty\" or \"given\"");
+  w.entry("contact", toml_string(t.contact), "\"none\" (option A) or \"frictional\" (option B)");
+  w.real("mu_c", t.mu_c, "option B: eta_con = mu_c p_con / eps");
+  w.real("phi0", t.phi0, "homogeneous area fraction");
+  w.real("eps", t.eps, "scaled shear rate gammadot t_m");
+  w.real("theta0", t.theta0, "homogeneous temperature (0: from eps^2 eta = chi)");
+  w.real("a0_over_kn", t.a0_over_kn, "p_con prefactor a0 / k_n");
+  w.real("phi_inf", t.phi_inf, "closest packing of p_con");
+  w.real("phi_c", t.phi_c, "critical area fraction of p_con");
+  if (t.closure == "given") {
+    w.real("p0", t.p0, "pressure");
+    w.real("p_phi", t.p_phi, "dp / dphi");
+    w.real("p_theta", t.p_theta, "dp / dtheta");
+    w.real("eta0", t.eta0, "shear viscosity");
+    w.real("eta_phi", t.eta_phi, "d eta / dphi");
+    w.real("eta_theta", t.eta_theta, "d eta / dtheta");
+    w.real("xi0", t.xi0, "bulk viscosity");
+    w.real("kappa0", t.kappa0, "thermal conductivity");
+    w.real("omega_phi", t.omega_phi, "eps^2 eta_phi - chi_phi (B9)");
+    w.real("omega_theta", t.omega_theta, "eps^2 eta_theta - chi_theta (B9)");
+  }
+  w.real("box_length", t.box_length, "L of the k-grid k = 2 pi n / L, in d_m");
+  w.integer("n_modes", t.n_modes, "|n_x|, |n_y| <= n_modes");
+  w.real("fd_step", t.fd_step, "relative step of the k_y derivative in Pi (D7)");
+  w.entry("file", toml_string(t.file), "output file in output.dir");
+}
+
 }  // namespace
 
 std::string resolved_toml(const Params& p) {
@@ -152,6 +182,7 @@ std::string resolved_toml(const Params& p) {
   // [spectrum]: written here by the spectrum stage
   write_spectrum(w, p.spectrum);
   // [theory]: written here by the theory stage
+  write_theory(w, p.theory);
   return w.text();
 }
 

@@ -17,6 +17,7 @@
 #include "io/snapshot.hpp"
 #include "io/timeseries.hpp"
 #include "sheardem/config.hpp"
+#include "spectrum/spectrum.hpp"
 #include "stages/restart.hpp"
 #include "stages/simulation.hpp"
 #include "stages/statistics.hpp"
@@ -39,7 +40,9 @@ template <class ExecSpace>
 class Runner {
  public:
   Runner(const Params& p, const std::string& deck, const RunOptions& o)
-      : p_(p), deck_(deck), opt_(o), sim_(p), series_(timeseries_columns()) {
+      : p_(p), deck_(deck), opt_(o), sim_(p),
+        spectrum_(p.spectrum, int(p.system.n_particles), p.system.box_length, 1.0),
+        series_(timeseries_columns()) {
     dir_ = o.out_dir.empty() ? p.output.dir : o.out_dir;
   }
 
@@ -78,6 +81,7 @@ class Runner {
     while (sim_.step_count() < total) {
       const std::int64_t s = sim_.step_count() + 1;
       sim_.step(s % ts_every == 0 || s == total);
+      spectrum_.after_step(s, sim_.strain(), sim_.system(), sim_.box());  // in-situ E(k), if enabled
       if (s % ts_every == 0 || s == total) record_row();
       bool snap = p_.output.snapshot_every > 0 && s % p_.output.snapshot_every == 0;
       while (next_snap < snap_strains.size() && sim_.strain() >= snap_strains[next_snap] - 1e-12) {
@@ -93,6 +97,8 @@ class Runner {
       }
     }
     const double wall = std::chrono::duration<double>(Clock::now() - loop_start).count();
+    if (const auto f = spectrum_.finish(dir_, deck_); !f.empty())
+      fmt::print("spectrum: {} samples -> {}\n", spectrum_.samples(), f);
     summary(wall, double(sim_.step_count() - first),
             std::chrono::duration<double>(Clock::now() - t0).count());
     return 0;
@@ -181,6 +187,7 @@ class Runner {
   RunOptions opt_;
   std::string dir_;
   Simulation<ExecSpace> sim_;
+  spectrum::InSituSpectrum<ExecSpace> spectrum_;
   io::TimeSeries series_;
   std::vector<std::pair<double, std::string>> snapshots_;
 };

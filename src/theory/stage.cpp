@@ -1,0 +1,140 @@
+#include "theory/stage.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include "deck/deck.hpp"
+#include "io/atomic_write.hpp"
+#include "theory/modes.hpp"
+
+namespace sheardem::theory {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+ClosureSpec closure_spec(const Params& p) {
+  ClosureSpec c;
+  c.kinetic = kinetic_from_name(p.theory.closure);
+  c.contact = contact_from_name(p.theory.contact);
+  c.e_n = p.contact.e_n;
+  c.k_n = p.contact.k_n;
+  c.a0_over_kn = p.theory.a0_over_kn;
+  c.phi_inf = p.theory.phi_inf;
+  c.phi_c = p.theory.phi_c;
+  c.mu_c = p.theory.mu_c;
+  return c;
+}
+
+Coefficients coefficients(const Params& p) {
+  const TheoryParams& t = p.theory;
+  const ClosureSpec spec = closure_spec(p);
+  if (spec.kinetic != Kinetic::given) return homogeneous_coefficients(spec, t.phi0, t.eps, t.theta0);
+  Coefficients c;
+  c.phi0 = t.phi0, c.eps = t.eps, c.theta0 = t.theta0;
+  c.p0 = t.p0, c.p_phi = t.p_phi, c.p_theta = t.p_theta;
+  c.eta0 = t.eta0, c.eta_phi = t.eta_phi, c.eta_theta = t.eta_theta;
+  c.xi0 = t.xi0, c.kappa0 = t.kappa0;
+  c.omega_phi = t.omega_phi, c.omega_theta = t.omega_theta;
+  return c;
+}
+
+StageSummary run_theory_stage(const Params& p) {
+  StageSummary out;
+  const Coefficients c = coefficients(p);
+  out.coef = c;
+  const ClosureSpec spec = closure_spec(p);
+  const TheoryParams& t = p.theory;
+  const double dk = 2 * kPi / t.box_length;
+  const auto n = static_cast<std::size_t>(t.n_modes);
+
+  // Fig. 6: lambda0^(l) along k = m dk e_x (L0 is isotropic), numerical and small-k.
+  std::vector<double> k_line(n), lam_re(4 * n), lam_im(4 * n), sk_re(4 * n), sk_im(4 * n),
+      tau(4 * n), tau_sk(4 * n);
+  out.mode1_slowest = true;
+  for (std::size_t m = 0; m < n; ++m) {
+    const double k = dk * static_cast<double>(m + 1);
+    k_line[m] = k;
+    const auto num = numerical_L0_modes(c, k, 0);
+    const auto ref = small_k_eigenvalues(c, k, 0);
+    const auto tn = relaxation_times(num.lambda), tr = relaxation_times(ref);
+    for (int l = 0; l < 4; ++l) {
+      lam_re[4 * m + l] = num.lambda[l].real(), lam_im[4 * m + l] = num.lambda[l].imag();
+      sk_re[4 * m + l] = ref[l].real(), sk_im[4 * m + l] = ref[l].imag();
+      tau[4 * m + l] = tn[l], tau_sk[4 * m + l] = tr[l];
+    }
+    if (!(tn[0] > tn[1] && tn[0] > tn[2] && tn[0] > tn[3])) out.mode1_slowest = false;
+  }
+
+  // Fig. 3 b-d: E_l on the lab-frame grid k = 2 pi (n_x, n_y) / L; rows k_y, columns k_x.
+  const std::size_t side = 2 * n + 1;
+  std::vector<double> kaxis(side);
+  for (std::size_t i = 0; i < side; ++i)
+    kaxis[i] = dk * (static_cast<double>(i) - static_cast<double>(n));
+  std::vector<std::vector<double>> E(5, std::vector<double>(side * side));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t iy = 0; iy < side; ++iy)
+    for (std::size_t ix = 0; ix < side; ++ix) {
+      const std::size_t at = iy * side + ix;
+      const double kx = kaxis[ix], ky = kaxis[iy];
+      if (kx == 0 && ky == 0) {
+        for (auto& e : E) e[at] = nan;
+        continue;
+      }
+      const auto El = mode_spectra(c, kx, ky, t.fd_step);
+      for (int l = 0; l < 4; ++l) E[l][at] = El[l];
+      const Mat4 tab = table_one(c, kx, ky);  // THEORY.md 5: eps^2 [(f2^(1))^2 + 2 (g3^(1))^2]
+      E[4][at] = c.eps * c.eps * (std::norm(tab(1, 0)) + 2 * std::pow(tab(2, 0).imag(), 2));
+    }
+
+  std::filesystem::create_directories(p.output.dir);
+  out.path = (std::filesystem::path(p.output.dir) / t.file).string();
+  const std::string deck = resolved_toml(p);
+  io::write_hdf5_atomically(out.path, [&](io::H5File& f) {
+    f.write_attr("/", "stage", "theory");
+    f.write_attr("/", "resolved_deck", deck);
+    f.create_group("/closure");
+    f.write_attr("/closure", "kinetic", name_of(spec.kinetic));
+    f.write_attr("/closure", "contact", name_of(spec.contact));
+    f.write_attr("/closure", "mu_c", spec.mu_c);
+    f.write_attr("/closure", "e_n", spec.e_n);
+    f.write_attr("/closure", "k_n", spec.k_n);
+    f.write_attr("/closure", "a0", spec.a0_over_kn * spec.k_n);
+    f.write_attr("/closure", "phi_inf", spec.phi_inf);
+    f.write_attr("/closure", "phi_c", spec.phi_c);
+    if (spec.kinetic != Kinetic::given) {
+      f.write_attr("/closure", "G", pair_G(c.phi0));
+      f.write_attr("/closure", "G_prime", pair_G_prime(c.phi0));
+      f.write_attr("/closure", "p_con", p_con(spec, c.phi0));
+    }
+    f.create_group("/coefficients");
+    const std::pair<const char*, double> values[] = {
+        {"phi0", c.phi0}, {"theta0", c.theta0}, {"eps", c.eps}, {"p0", c.p0},
+        {"p_phi", c.p_phi}, {"p_theta", c.p_theta}, {"eta0", c.eta0}, {"eta_phi", c.eta_phi},
+        {"eta_theta", c.eta_theta}, {"xi0", c.xi0}, {"kappa0", c.kappa0}, {"chi0", c.chi0},
+        {"chi_phi", c.chi_phi}, {"chi_theta", c.chi_theta}, {"omega_phi", c.omega_phi},
+        {"omega_theta", c.omega_theta}, {"J", c.J()}, {"A", c.A()}, {"R", c.R()}};
+    for (const auto& [name, v] : values) f.write_attr("/coefficients", name, v);
+    f.write_attr("/coefficients", "mode1_slowest", static_cast<std::int64_t>(out.mode1_slowest));
+    f.write_1d("/relaxation/k", k_line);
+    f.write_attr("/relaxation/k", "dk", dk);
+    f.write_2d("/relaxation/lambda_re", lam_re, n, 4);
+    f.write_2d("/relaxation/lambda_im", lam_im, n, 4);
+    f.write_2d("/relaxation/small_k_re", sk_re, n, 4);
+    f.write_2d("/relaxation/small_k_im", sk_im, n, 4);
+    f.write_2d("/relaxation/tau", tau, n, 4);
+    f.write_2d("/relaxation/tau_small_k", tau_sk, n, 4);
+    f.write_1d("/spectra/kx", kaxis);
+    f.write_1d("/spectra/ky", kaxis);
+    for (int l = 0; l < 4; ++l) f.write_2d(fmt::format("/spectra/E{}", l + 1), E[l], side, side);
+    f.write_2d("/spectra/E1_leading", E[4], side, side);
+  });
+  return out;
+}
+
+}  // namespace sheardem::theory
