@@ -178,8 +178,9 @@ class Runner {
                "sliding {:.6g}), residual {:.3g} ({:.2g} of the work)\n",
                e.work, e.diss_normal + e.diss_tangential, e.diss_normal, e.diss_tangential, e.diss_sliding,
                res.back(), e.work != 0 ? res.back() / e.work : 0.0);
-    fmt::print("output: {}/ (timeseries.h5, checkpoint.h5, deck.resolved.toml{})\n", dir_,
-               snapshots_.empty() ? "" : ", snapshot_*.h5 + snapshots.xmf");
+    fmt::print("output: {}/ (timeseries.h5, checkpoint.h5, deck.resolved.toml{}{})\n", dir_,
+               snapshots_.empty() ? "" : ", snapshot_*.h5 + snapshots.xmf",
+               spectrum_.samples() > 0 ? ", " + p_.spectrum.file : std::string());
   }
 
   Params p_;
