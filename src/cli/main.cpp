@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,26 @@
 #include "sheardem/config.hpp"
 #include "stages/run.hpp"
 #include "stages/simulation.hpp"
+
+namespace {
+
+// One place that maps failures to exit statuses: 2 bad input, 3 the simulation stopped, 1 other.
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const sheardem::DeckError& e) {
+    std::fprintf(stderr, "sheardem: %s\n", e.what());
+    return 2;
+  } catch (const sheardem::SimulationError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sheardem: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sheardem: 2D frictional disks under Lees-Edwards shear, and their nonaffine spectra"};
@@ -52,24 +73,15 @@ int main(int argc, char** argv) {
   for (const auto& stage : stages) {
     if (!*stage.app) continue;
     Kokkos::ScopeGuard guard(argc, argv);
-    try {
-      return stage.run();
-    } catch (const sheardem::DeckError& e) {
-      std::fprintf(stderr, "sheardem: %s\n", e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "sheardem: error: %s\n", e.what());
-      return 1;
-    }
+    return guarded(stage.run);
   }
 
   sheardem::Params params;
-  try {
+  const int rc = guarded([&] {
     params = sheardem::load_deck(deck_path, overrides);
-  } catch (const sheardem::DeckError& e) {
-    std::fprintf(stderr, "sheardem: %s\n", e.what());
-    return 2;
-  }
+    return 0;
+  });
+  if (rc != 0) return rc;
   const std::string resolved = sheardem::resolved_toml(params);
   if (*check) {
     std::fputs(resolved.c_str(), stdout);
@@ -77,17 +89,11 @@ int main(int argc, char** argv) {
   }
 
   Kokkos::ScopeGuard guard(argc, argv);
-  try {
+  return guarded([&] {
     sheardem::RunOptions opt;
     opt.out_dir = out_dir;
     opt.restart = restart;
     opt.quiet = quiet;
     return sheardem::run_simulation(params, resolved, opt);
-  } catch (const sheardem::SimulationError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sheardem: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }
