@@ -137,6 +137,7 @@ class Runner {
     sim_.totals();  // flush the per-particle tallies into the budget (a restart starts from zero)
     io::write_checkpoint(dir_ + "/checkpoint.h5", make_checkpoint(sim_, deck_));
     io::write_timeseries(dir_ + "/timeseries.h5", series_);
+    spectrum_.finish(dir_, deck_);  // the spectrum so far (atomic), so a kill loses one interval at most
     sim_.request_rebuild();  // the restarted run rebuilds here too: identical trajectories
   }
 
