@@ -557,6 +557,9 @@ TheoryParams read_theory(const Section& s, const Params& p) {
   t.closure = s.text("closure", t.closure, {"jenkins_richman", "garzo_dufty", "given"});
   t.contact = s.text("contact", t.contact, {"none", "frictional"});
   t.mu_c = s.real("mu_c", t.mu_c, closed(0, 10));
+  t.mu_c_from = s.text("mu_c_from", "");
+  if (s.has("mu_c") && s.has("mu_c_from"))
+    s.fail("mu_c_from", "contradicts mu_c (give one)", "mu_c = number or mu_c_from = \"<run>/timeseries.h5\"");
   t.phi0 = s.real("phi0", p.system.phi, open(0, 1));
   t.eps = s.real("eps", p.shear.rate, closed(0, 1));
   t.theta0 = s.real("theta0", t.theta0, at_least(0));

@@ -79,6 +79,7 @@ struct TheoryParams {
   std::string closure = "jenkins_richman";  // kinetic part: "jenkins_richman", "garzo_dufty", "given"
   std::string contact = "none";             // contact part: "none" (option A), "frictional" (B)
   double mu_c = 0.3;         // option B: eta_con = mu_c p_con / eps
+  std::string mu_c_from;     // a sheardem run's timeseries.h5: mu_c = its steady sigma_xy / p
   double phi0 = 0;           // homogeneous area fraction (derived default: system.phi)
   double eps = 0;            // scaled shear rate gammadot t_m (derived default: shear.rate)
   double theta0 = 0;         // homogeneous temperature; 0: from eps^2 eta = chi

@@ -141,7 +141,10 @@ void write_theory(Writer& w, const TheoryParams& t) {
   w.header("theory", "hydrodynamic modes of the continuum model (docs/theory.md)");
   w.entry("closure", toml_string(t.closure), "\"jenkins_richman\", \"garzo_dufty\" or \"given\"");
   w.entry("contact", toml_string(t.contact), "\"none\" (option A) or \"frictional\" (option B)");
-  w.real("mu_c", t.mu_c, "option B: eta_con = mu_c p_con / eps");
+  if (t.mu_c_from.empty())
+    w.real("mu_c", t.mu_c, "option B: eta_con = mu_c p_con / eps");
+  else
+    w.entry("mu_c_from", toml_string(t.mu_c_from), "option B: mu_c = steady sigma_xy / p of this run");
   w.real("phi0", t.phi0, "homogeneous area fraction");
   w.real("eps", t.eps, "scaled shear rate gammadot t_m");
   w.real("theta0", t.theta0, "homogeneous temperature (0: from eps^2 eta = chi)");

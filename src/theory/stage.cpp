@@ -10,12 +10,23 @@
 
 #include "deck/deck.hpp"
 #include "io/atomic_write.hpp"
+#include "io/timeseries.hpp"
+#include "stages/statistics.hpp"
 #include "theory/modes.hpp"
 
 namespace sheardem::theory {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+}
+
+// mu_c of option B from a simulation: the steady macroscopic friction sigma_xy / p of a sheardem
+// run (the mean over the second half of the run in strain, as the run summary reports it).
+double fitted_mu_c(const std::string& timeseries_path) {
+  const io::TimeSeries ts = io::read_timeseries(timeseries_path);
+  const Window w = steady_window(ts.column("strain"));
+  if (w.count == 0) throw std::runtime_error(timeseries_path + ": no time-series rows to fit mu_c from");
+  return block_mean(ts.column("friction"), w).mean;
 }
 
 ClosureSpec closure_spec(const Params& p) {
@@ -27,7 +38,7 @@ ClosureSpec closure_spec(const Params& p) {
   c.a0_over_kn = p.theory.a0_over_kn;
   c.phi_inf = p.theory.phi_inf;
   c.phi_c = p.theory.phi_c;
-  c.mu_c = p.theory.mu_c;
+  c.mu_c = p.theory.mu_c_from.empty() ? p.theory.mu_c : fitted_mu_c(p.theory.mu_c_from);
   return c;
 }
 

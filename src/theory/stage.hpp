@@ -8,6 +8,7 @@
 
 namespace sheardem::theory {
 
+double fitted_mu_c(const std::string& timeseries_path);  // steady sigma_xy / p of a run
 ClosureSpec closure_spec(const Params& p);  // kinetic, contact, e_n, k_n, a0, phi_inf, phi_c, mu_c
 // The homogeneous-state coefficients the deck asks for; throws std::runtime_error (with the
 // reason) when the balance has no solution.

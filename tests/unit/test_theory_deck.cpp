@@ -120,3 +120,30 @@ TEST(TheoryDeck, StageWritesTheFile) {
 
 }  // namespace
 }  // namespace sheardem
+
+// mu_c of option B fitted from a simulation's time series: the mean friction over the second half
+// of the run in strain; mu_c and mu_c_from together are a contradiction.
+#include "io/timeseries.hpp"
+#include "theory/stage.hpp"
+
+namespace {
+TEST(TheoryDeck, MuCFittedFromARunsTimeSeries) {
+  const std::string path = ::testing::TempDir() + "/sheardem_mu_c_timeseries.h5";
+  sheardem::io::TimeSeries ts({"strain", "friction"});
+  for (int r = 0; r <= 200; ++r) ts.add_row({0.01 * r, r < 100 ? 0.9 : 0.34 + (r % 2 ? 0.01 : -0.01)});
+  sheardem::io::write_timeseries(path, ts);
+  const sheardem::Params p = sheardem::parse_deck(
+      "[theory]\ncontact = \"frictional\"\nmu_c_from = \"" + path + "\"\n", "<test>");
+  EXPECT_NEAR(sheardem::theory::closure_spec(p).mu_c, 0.34, 1e-3);
+  // the resolved deck keeps the source, not a number
+  const std::string resolved = sheardem::resolved_toml(p);
+  EXPECT_NE(resolved.find("mu_c_from"), std::string::npos);
+  EXPECT_EQ(sheardem::parse_deck(resolved, "<resolved>").theory.mu_c_from, path);
+  try {
+    sheardem::parse_deck("[theory]\nmu_c = 0.3\nmu_c_from = \"x.h5\"\n", "<test>");
+    FAIL() << "mu_c with mu_c_from accepted";
+  } catch (const sheardem::DeckError& e) {
+    EXPECT_NE(std::string(e.what()).find("mu_c_from"), std::string::npos) << e.what();
+  }
+}
+}  // namespace
