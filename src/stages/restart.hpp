@@ -105,16 +105,11 @@ void restore_checkpoint(Simulation<ExecSpace>& sim, const io::Checkpoint& c) {
   h.vy = c.vy;
   h.omega = c.omega;
   sim.box().offset = c.le_offset;
-  sim.set_particles(h);  // builds a list; forces and springs set below
+  sim.set_particles(h);  // keeps this order; the list is built at the first step
   auto& s = sim.system();
-  auto copy = [](auto& view, const std::vector<double>& src) {
-    auto m = Kokkos::create_mirror_view(view);
-    for (std::size_t i = 0; i < src.size(); ++i) m(i) = src[i];
-    Kokkos::deep_copy(view, m);
-  };
-  copy(s.fx, c.fx);
-  copy(s.fy, c.fy);
-  copy(s.torque, c.torque);
+  Simulation<ExecSpace>::copy_in(s.fx, c.fx);  // F(t): the first half kick needs it
+  Simulation<ExecSpace>::copy_in(s.fy, c.fy);
+  Simulation<ExecSpace>::copy_in(s.torque, c.torque);
   // springs into history rows, keyed by partner id, in the checkpoint's particle order
   std::unordered_map<std::uint64_t, int> local;
   for (std::size_t i = 0; i < c.id.size(); ++i) local[c.id[i]] = int(i);

@@ -161,7 +161,7 @@ class Simulation {
     force_rebuild_ = true;
   }
 
- private:
+  // host vector -> View (restart and set_particles)
   template <class V, class Vec>
   static void copy_in(const V& v, const Vec& src) {
     auto h = Kokkos::create_mirror_view(v);
@@ -169,6 +169,7 @@ class Simulation {
     Kokkos::deep_copy(v, h);
   }
 
+ private:
   // Steepest descent on the normal spring energy (frictionless, no damping) with a capped
   // displacement, until the largest overlap is below system.relax_overlap (in d_m) or after
   // system.relax_steps iterations. Returns the iterations done.

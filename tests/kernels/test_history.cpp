@@ -64,9 +64,12 @@ TEST(ContactHistory, SurvivesManyLeesEdwardsWraps) {
   // jump the offset forward by whole box lengths plus the same residue: physics unchanged
   for (int s = 0; s < 200; ++s) sim.step();
   const ById before = forces_by_id(sim);
-  const double L = sim.box().L;
-  sim.box().advance(1e4);  // 1e4 box lengths: offset unchanged modulo L up to rounding
-  EXPECT_NEAR(std::fmod(sim.box().offset + L, L), std::fmod(sim.box().offset + L, L), 0.0);
+  const double L = sim.box().L, before_offset = sim.box().offset;
+  sim.box().advance(1e4);  // 1e4 box lengths: the offset comes back to itself modulo L
+  const double gap = std::abs(sim.box().offset - before_offset);
+  EXPECT_LT(std::min(gap, L - gap), 1e-9 * L);
+  EXPECT_GE(sim.box().offset, 0.0);
+  EXPECT_LT(sim.box().offset, L);
   sim.rebuild();
   const ById after = forces_by_id(sim);
   ASSERT_EQ(before.f.size(), after.f.size());
