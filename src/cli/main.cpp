@@ -1,7 +1,7 @@
 // sheardem: one executable, subcommands per stage.
 //   sheardem run DECK [--set section.key=value ...] [--out DIR] [--restart] [--quiet]
 //   sheardem check DECK [--set ...]      validate and print the resolved deck
-//   sheardem spectrum ..., sheardem theory ...   (registered by their stages, src/cli/commands.hpp)
+//   sheardem spectrum|theory|sweep|bench ...   (registered by their stages, src/cli/commands.hpp)
 //   sheardem --version
 // Exit status: 0 ok, 2 bad input (deck or command line), 3 the simulation stopped, 1 other errors.
 #include <CLI/CLI.hpp>
@@ -60,8 +60,9 @@ int main(int argc, char** argv) {
   check->add_option("deck", deck_path, "input deck (TOML)")->required();
   check->add_option("--set", overrides, "override a deck value: section.key=value (repeatable)");
 
-  const sheardem::cli::Command stages[] = {sheardem::cli::add_spectrum_command(app),
-                                           sheardem::cli::add_theory_command(app)};
+  const sheardem::cli::Command stages[] = {
+      sheardem::cli::add_spectrum_command(app), sheardem::cli::add_theory_command(app),
+      sheardem::cli::add_sweep_command(app), sheardem::cli::add_bench_command(app)};
 
   try {
     app.parse(argc, argv);
