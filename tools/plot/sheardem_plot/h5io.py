@@ -1,0 +1,278 @@
+"""Readers for sheardem's documented HDF5 files (and nothing else).
+
+Snapshot: docs/output-format.md (format "sheardem-snapshot", version 1).
+Spectrum: docs/spectrum.md (format "sheardem-spectrum", version 1).
+Theory:   docs/theory.md (root attribute stage = "theory"; no format attribute yet).
+Sweep:    docs/plots.md (format "sheardem-sweep": parameters, point_dirs, /points/values).
+"""
+import glob
+import math
+import os
+import re
+import tomllib
+
+import h5py
+import numpy as np
+
+KNOWN_VERSIONS = {"sheardem-snapshot": 1, "sheardem-spectrum": 1, "sheardem-timeseries": 1,
+                  "sheardem-sweep": 1}
+
+
+class InputError(Exception):
+    """A file that is not what the command needs (message names the file and the reason)."""
+
+
+def _attr_str(v):
+    if isinstance(v, bytes):
+        return v.decode("utf-8")
+    if isinstance(v, np.ndarray) and v.shape == ():
+        return _attr_str(v[()])
+    return str(v)
+
+
+def _attr_float(attrs, name, default=None):
+    if name not in attrs:
+        return default
+    v = np.asarray(attrs[name]).reshape(-1)
+    return float(v[0])
+
+
+def check_format(f, path, want):
+    fmt = _attr_str(f.attrs.get("format", ""))
+    if fmt != want:
+        raise InputError(f"{path}: root attribute format is '{fmt}', expected '{want}'")
+    ver = int(np.asarray(f.attrs.get("format_version", 1)).reshape(-1)[0])
+    if ver > KNOWN_VERSIONS.get(want, 1):
+        raise InputError(f"{path}: format_version {ver} of {want} is newer than this reader "
+                         f"knows ({KNOWN_VERSIONS.get(want, 1)})")
+
+
+def parse_deck(text):
+    """The resolved deck (TOML string) as a dict; {} when absent or unreadable."""
+    if not text:
+        return {}
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return {}
+
+
+def deck_value(deck, section, key, default=None):
+    sec = deck.get(section, {})
+    return sec.get(key, default) if isinstance(sec, dict) else default
+
+
+# ---------------------------------------------------------------------------------------------
+# snapshots
+
+class Snapshot:
+    def __init__(self, path):
+        self.path = path
+        with h5py.File(path, "r") as f:
+            check_format(f, path, "sheardem-snapshot")
+            try:
+                p = f["particles"]
+                self.position = p["position"][:, :2]
+                self.velocity = p["nonaffine_velocity"][:, :2]
+                self.diameter = p["diameter"][:]
+                self.species = p["species"][:]
+            except KeyError as e:
+                raise InputError(f"{path}: missing dataset {e}") from None
+            self.strain = _attr_float(f.attrs, "strain", float("nan"))
+            self.time = _attr_float(f.attrs, "time", float("nan"))
+            self.step = int(np.asarray(f.attrs.get("step", -1)).reshape(-1)[0])
+            self.box_length = _attr_float(f.attrs, "box_length")
+            self.le_offset = _attr_float(f.attrs, "lees_edwards_offset", 0.0)
+            self.n = int(np.asarray(f.attrs.get("n_particles", len(self.diameter))).reshape(-1)[0])
+            self.deck = parse_deck(_attr_str(f.attrs.get("deck", "")))
+        if self.box_length is None:
+            raise InputError(f"{path}: no box_length attribute")
+        self.rate = deck_value(self.deck, "shear", "rate")
+        self.phi = deck_value(self.deck, "system", "phi")
+
+
+def snapshot_files(arg):
+    """A run directory (its snapshot_*.h5 in strain order) or a snapshot file."""
+    if os.path.isdir(arg):
+        files = sorted(glob.glob(os.path.join(arg, "snapshot_*.h5")))
+        files = [p for p in files if not p.endswith(".tmp")]
+        if not files:
+            raise InputError(f"{arg}: no snapshot_*.h5 in this directory")
+        return files
+    if not os.path.exists(arg):
+        raise InputError(f"{arg}: no such file or directory")
+    return [arg]
+
+
+def load_snapshots(args, strains=None, last_only=False):
+    """Snapshots of the given files/run dirs. strains: keep the snapshot nearest each value per
+    run dir. last_only: the last snapshot (highest strain) of each run dir."""
+    out = []
+    for a in args:
+        snaps = [Snapshot(p) for p in snapshot_files(a)]
+        snaps.sort(key=lambda s: s.strain)
+        if os.path.isdir(a) and strains:
+            pick = []
+            for g in strains:
+                s = min(snaps, key=lambda s: abs(s.strain - g))
+                if s not in pick:
+                    pick.append(s)
+            snaps = pick
+        elif os.path.isdir(a) and last_only:
+            snaps = snaps[-1:]
+        out.extend(snaps)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# spectrum
+
+class Spectrum:
+    def __init__(self, path):
+        self.path = path
+        with h5py.File(path, "r") as f:
+            check_format(f, path, "sheardem-spectrum")
+            a = f.attrs
+            try:
+                self.kx = f["grid/kx"][:]
+                self.ky = f["grid/ky"][:]
+                self.E = f["map/E"][:]
+                self.E_se = f["map/E_se"][:]
+                self.shell_k = f["shells/k"][:]
+                self.shell_count = f["shells/count"][:]
+                self.shell_E = f["shells/E"][:]
+                self.shell_E_se = f["shells/E_se"][:]
+                self.shell_A = f["shells/anisotropy"][:]
+                self.shell_A_se = f["shells/anisotropy_se"][:]
+                self.A = float(np.asarray(f["anisotropy_index"][()]).reshape(-1)[0])
+                self.A_se = float(np.asarray(f["anisotropy_index_se"][()]).reshape(-1)[0])
+            except KeyError as e:
+                raise InputError(f"{path}: missing dataset {e} (docs/spectrum.md layout)") from None
+            self.n_particles = int(np.asarray(a.get("n_particles", -1)).reshape(-1)[0])
+            self.box_length = _attr_float(a, "box_length")
+            self.n_samples = int(np.asarray(a.get("n_samples", 0)).reshape(-1)[0])
+            self.strain_min = _attr_float(a, "strain_min", -1.0)
+            self.strain_max = _attr_float(a, "strain_max", -1.0)
+            self.source = _attr_str(a.get("source", ""))
+            self.method = _attr_str(a.get("method", ""))
+            # phi0 and the rate: attributes if a writer adds them (not in docs/spectrum.md today)
+            self.phi = _attr_float(a, "phi", _attr_float(a, "phi0"))
+            self.rate = _attr_float(a, "rate", _attr_float(a, "shear_rate"))
+            self.n_seeds = int(np.asarray(a.get("n_seeds", 0)).reshape(-1)[0]) or None
+        self.label_source = "attributes" if (self.phi is not None and self.rate is not None) else None
+
+
+def params_from_resolved_deck(spec):
+    """phi0, rate from deck.resolved.toml beside an in-situ spectrum.h5 (docs: README output list)."""
+    p = os.path.join(os.path.dirname(os.path.abspath(spec.path)), "deck.resolved.toml")
+    if not os.path.exists(p):
+        return None, None
+    try:
+        with open(p, "rb") as fh:
+            d = tomllib.load(fh)
+    except (OSError, tomllib.TOMLDecodeError):
+        return None, None
+    return deck_value(d, "system", "phi"), deck_value(d, "shear", "rate")
+
+
+_NUM = r"([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)"
+
+
+def params_from_name(path):
+    """phi and rate from a file or directory name like phi0.84_rate2.5e-5 (best effort)."""
+    s = os.path.abspath(path)
+    phi = re.search(r"phi0?[_=-]?" + _NUM, s)
+    rate = re.search(r"(?:rate|gdot|gammadot|eps)[_=-]?" + _NUM, s)
+    return (float(phi.group(1)) if phi else None), (float(rate.group(1)) if rate else None)
+
+
+def label_spectrum(spec, sweep_params=None):
+    """Fill spec.phi, spec.rate and spec.label_source: attributes, sweep index, resolved deck
+    beside the file, file name, in that order."""
+    if spec.label_source:
+        return spec
+    sp = sweep_params or {}
+    phi = sp.get("system.phi", sp.get("theory.phi0"))
+    rate = sp.get("shear.rate", sp.get("theory.eps"))
+    if phi is not None or rate is not None:
+        spec.phi = spec.phi if spec.phi is not None else phi
+        spec.rate = spec.rate if spec.rate is not None else rate
+        spec.label_source = "sweep index"
+    if spec.phi is None or spec.rate is None:
+        phi, rate = params_from_resolved_deck(spec)
+        if phi is not None or rate is not None:
+            spec.phi = spec.phi if spec.phi is not None else phi
+            spec.rate = spec.rate if spec.rate is not None else rate
+            spec.label_source = spec.label_source or "deck.resolved.toml"
+    if spec.phi is None or spec.rate is None:
+        phi, rate = params_from_name(spec.path)
+        spec.phi = spec.phi if spec.phi is not None else phi
+        spec.rate = spec.rate if spec.rate is not None else rate
+        spec.label_source = spec.label_source or "file name"
+    return spec
+
+
+# ---------------------------------------------------------------------------------------------
+# sweep
+
+class Sweep:
+    def __init__(self, sweepdir):
+        path = os.path.join(sweepdir, "sweep.h5")
+        if not os.path.exists(path):
+            raise InputError(f"{sweepdir}: no sweep.h5 in this directory")
+        self.path = path
+        with h5py.File(path, "r") as f:
+            check_format(f, path, "sheardem-sweep")
+            self.parameters = [s.strip() for s in _attr_str(f.attrs["parameters"]).split(",") if s.strip()]
+            self.point_dirs = [s.strip() for s in _attr_str(f.attrs["point_dirs"]).split(",") if s.strip()]
+            self.values = np.atleast_2d(f["points/values"][:])
+        if self.values.shape != (len(self.point_dirs), len(self.parameters)):
+            raise InputError(f"{path}: /points/values has shape {self.values.shape}, expected "
+                             f"({len(self.point_dirs)}, {len(self.parameters)}) from point_dirs and parameters")
+        self.dir = sweepdir
+
+    def points(self):
+        """[(spectrum path, {parameter: value})] for every point with a spectrum.h5."""
+        out = []
+        for i, d in enumerate(self.point_dirs):
+            p = os.path.join(self.dir, d, "spectrum.h5")
+            out.append((p, {k: float(self.values[i, j]) for j, k in enumerate(self.parameters)}))
+        return out
+
+
+# ---------------------------------------------------------------------------------------------
+# theory
+
+class Theory:
+    def __init__(self, path):
+        self.path = path
+        with h5py.File(path, "r") as f:
+            stage = _attr_str(f.attrs.get("stage", ""))
+            if stage != "theory":
+                raise InputError(f"{path}: root attribute stage is '{stage}', expected 'theory' "
+                                 "(docs/theory.md)")
+            try:
+                self.kx = f["spectra/kx"][:]
+                self.ky = f["spectra/ky"][:]
+                # docs/theory.md: (ky rows) x (kx columns); transpose to [kx][ky] like spectrum.h5
+                self.E = {l: f[f"spectra/E{l}"][:].T for l in (1, 2, 3, 4)}
+                self.k = f["relaxation/k"][:]
+                self.dk = _attr_float(f["relaxation/k"].attrs, "dk")
+                self.lambda_re = f["relaxation/lambda_re"][:]
+                self.lambda_im = f["relaxation/lambda_im"][:]
+                self.tau = f["relaxation/tau"][:]
+                self.small_k_re = f["relaxation/small_k_re"][:] if "relaxation/small_k_re" in f else None
+                self.tau_small_k = f["relaxation/tau_small_k"][:] if "relaxation/tau_small_k" in f else None
+            except KeyError as e:
+                raise InputError(f"{path}: missing dataset {e} (docs/theory.md layout)") from None
+            c = f["coefficients"].attrs if "coefficients" in f else {}
+            self.coefficients = {k: float(np.asarray(c[k]).reshape(-1)[0]) for k in c}
+            cl = f["closure"].attrs if "closure" in f else {}
+            self.closure = {k: (_attr_str(cl[k]) if isinstance(cl[k], (str, bytes)) else
+                                float(np.asarray(cl[k]).reshape(-1)[0])) for k in cl}
+            self.deck = parse_deck(_attr_str(f.attrs.get("resolved_deck", "")))
+        if self.dk is None and len(self.kx) > 1:
+            self.dk = float(self.kx[1] - self.kx[0])
+        self.box_length = 2 * math.pi / self.dk if self.dk else None
+        self.phi0 = self.coefficients.get("phi0")
+        self.eps = self.coefficients.get("eps")
