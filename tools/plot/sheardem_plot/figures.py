@@ -319,8 +319,8 @@ def fig3(spec_path, theory_path, out=None, nbins=8, max_shell_panels=4):
     ax.contour(s.kx[sel_x], s.ky[sel_y], np.nan_to_num(sub, nan=np.nanmax(sub)), levels=6, colors="k",
                linewidths=0.4, alpha=0.5)
     fig.colorbar(pc, ax=ax, shrink=0.8, pad=0.03)
-    ax.set_title("(a) MD " + r"$\log_{10} E(\mathbf{k})$" + "\n" + _deck_label(s.phi, s.rate)
-                 + rf", $N = {s.n_particles}$", fontsize=9)
+    ax.set_title("(a) MD " + r"$\log_{10} E(\mathbf{k})$" + rf", $N = {s.n_particles}$" + "\n"
+                 + _deck_label(s.phi, s.rate), fontsize=9)
     tsx = np.abs(t.kx) <= km + 1e-12
     tsy = np.abs(t.ky) <= km + 1e-12
     with np.errstate(divide="ignore", invalid="ignore"):
