@@ -101,6 +101,9 @@ class Runner {
       fmt::print("spectrum: {} samples -> {}\n", spectrum_.samples(), f);
     summary(wall, double(sim_.step_count() - first),
             std::chrono::duration<double>(Clock::now() - t0).count());
+    // The very last action: a run directory with run.complete holds the final outputs (sweeps skip it).
+    io::write_text_atomically(dir_ + "/run.complete", fmt::format("sheardem {}\nsteps {}\nstrain {}\n",
+                                                                  SHEARDEM_VERSION, sim_.step_count(), sim_.strain()));
     return 0;
   }
 
