@@ -365,6 +365,7 @@ void check_names(const Context& ctx, const toml::table& root) {
       throw DeckError(fmt::format("{}: {} = {}: [{}] must be a table (a section), not a value",
                                   ctx.where(name, &v), name, show(v), name),
                       std::string(name));
+    if (name == "sweep") continue;  // [sweep]: read by `sheardem sweep` (src/sweep/), never by a run
     const Section s(ctx, std::string(name), v.as_table());
     check_table_keys(ctx, s, schema->keys, schema->derived.empty() ? nullptr : schema);
   }

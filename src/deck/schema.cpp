@@ -30,6 +30,9 @@ const std::vector<SectionSchema>& schema() {
         "p0", "p_phi", "p_theta", "eta0", "eta_phi", "eta_theta", "xi0", "kappa0", "omega_phi",
         "omega_theta", "box_length", "n_modes", "fd_step", "file"},
        {}},
+      {"sweep",  // [sweep]: "section.key" = [values], seeds, jobs; checked by src/sweep/, no Params
+       {"seeds", "jobs"},
+       {}},
   };
   return sections;
 }
