@@ -16,7 +16,8 @@ target_link_libraries(sheardem_io PUBLIC sheardem::hdf5 fmt::fmt PRIVATE shearde
 file(GLOB SHEARDEM_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/system/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/spectrum/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/theory/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/spectrum/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/theory/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
 add_library(sheardem_core STATIC ${SHEARDEM_CORE_SOURCES})
 target_include_directories(sheardem_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}
                            ${PROJECT_BINARY_DIR}/generated)
