@@ -19,6 +19,7 @@
 #include "sheardem/config.hpp"
 #include "stages/run.hpp"
 #include "stages/simulation.hpp"
+#include "sweep/sweep.hpp"
 
 namespace {
 
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
 
   sheardem::Params params;
   const int rc = guarded([&] {
+    if (*run) sheardem::sweep::refuse_sweep_deck(deck_path, overrides);  // its points: `sheardem sweep`
     params = sheardem::load_deck(deck_path, overrides);
     return 0;
   });
