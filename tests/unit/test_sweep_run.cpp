@@ -54,7 +54,13 @@ Result cli(const fs::path& dir, const std::string& args) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read(log)};
 }
 
-// N = 64 to 300 steps, spectrum sampled every 50 steps, checkpoints every 100.
+// N = 64 to 300 steps, spectrum sampled every 50 steps, checkpoints every 100. On the Serial
+// backend where there is one: two runs at once must not oversubscribe OpenMP threads under ctest -j.
+#ifdef KOKKOS_ENABLE_SERIAL
+#define SWEEP_TEST_BACKEND "serial"
+#else
+#define SWEEP_TEST_BACKEND "default"
+#endif
 const std::string kDeck = R"([system]
 n_particles = 64
 phi = 0.8
@@ -64,6 +70,7 @@ rate = 2.5e-3
 [run]
 steps = 300
 progress_seconds = 0
+backend = ")" SWEEP_TEST_BACKEND R"("
 [output]
 dir = "unused"
 checkpoint_every = 100
@@ -173,6 +180,7 @@ TEST_F(SweepRun, RunsSkipsAndRedoesOnlyTheIncompleteRun) {
       const std::string log = read(out / p / seed / "run.log");
       const bool redone = p == "phi=0.82" && std::string(seed) == "seed2";
       EXPECT_EQ(count(log, "# sheardem sweep "), redone ? 2 : 1) << p << "/" << seed << ":\n" << log;
+      EXPECT_NE(log.find("OMP_NUM_THREADS="), std::string::npos) << log;
       if (redone) {
         EXPECT_NE(log.find("restart: step 300"), std::string::npos) << log;
       }
