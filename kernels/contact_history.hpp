@@ -1,5 +1,5 @@
 // Tangential spring history across neighbour rebuilds. Before a rebuild every nonzero spring is
-// saved in its particle's row keyed by the partner's global id; rows move with their particle
+// saved in its owner's row keyed by the partner's global id; rows move with their particle
 // when particles are reordered; after the rebuild each new slot looks its partner up. A spring
 // that is exactly zero carries no information, so only nonzero ones are kept. The row capacity
 // grows (with a retry) when a particle has more springs than fit: none is ever dropped.
@@ -34,13 +34,17 @@ struct ContactHistory {
     }
   }
 
-  // history rows -> list (slots whose partner has no saved spring start from zero)
+  // history rows -> list. A pair's spring lives in its owner's slot (the lower index); after a
+  // reordering the owner may be the other particle, whose row saved -s for the same pair
+  // (s_ji = -s_ij), so the owner looks in its own row first and then in its partner's. Slots whose
+  // pair has no saved spring start from zero; non-owner slots are zero.
   void restore(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) const {
     auto cnt = count;
     auto pid = partner;
     auto hx = sx;
     auto hy = sy;
     auto ncount = list.count;
+    auto half = list.half;
     auto nb = list.neighbors;
     auto lx = list.spring_x;
     auto ly = list.spring_y;
@@ -48,14 +52,31 @@ struct ContactHistory {
     Kokkos::parallel_for(
         "sheardem::History::restore", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
           const int m = cnt(i);
-          for (int k = 0; k < ncount(i); ++k) {
-            const std::uint64_t g = id(nb(i, k));
+          const std::uint64_t gi = id(i);
+          for (int k = 0; k < half(i); ++k) {
+            lx(i, k) = 0.0;
+            ly(i, k) = 0.0;
+          }
+          for (int k = half(i); k < ncount(i); ++k) {
+            const int j = nb(i, k);
+            const std::uint64_t gj = id(j);
             double vx = 0.0, vy = 0.0;
+            bool found = false;
             for (int h = 0; h < m; ++h) {
-              if (pid(i, h) == g) {
+              if (pid(i, h) == gj) {
                 vx = hx(i, h);
                 vy = hy(i, h);
+                found = true;
                 break;
+              }
+            }
+            if (!found) {
+              for (int h = 0; h < cnt(j); ++h) {
+                if (pid(j, h) == gi) {
+                  vx = -hx(j, h);
+                  vy = -hy(j, h);
+                  break;
+                }
               }
             }
             lx(i, k) = vx;

@@ -1,9 +1,15 @@
-// Verlet list with a skin, full (each pair in both rows) so the force kernel needs no atomics on
-// any backend. The tangential spring of each slot is stored beside it. Rows are sorted by partner
-// index, so the list (and every force sum) is the same on every backend and thread count.
+// Verlet list with a skin. Rows are full (each pair in both rows) and sorted by partner index, so
+// the list (and every force sum) is the same on every backend and thread count. Each pair is
+// *owned* by its lower index: row i's slots k >= half(i) hold the partners j > i. The force kernel
+// evaluates a contact once, in its owner's slot, where its tangential spring lives (the other
+// slot's spring stays zero) and where it leaves the partner's share (pair_fx, pair_fy, pair_tj);
+// the partner collects it through reverse(i, k) = the slot of i in row j, for k < half(i).
+// No atomics on any backend: every particle writes only its own row and its own force.
 // Capacity per row is fixed; an overflow is detected by a reduction and the build is retried with
-// a larger capacity, so no pair is ever dropped.
+// a larger capacity, so no pair is ever dropped; a capacity far above the longest row shrinks.
 #pragma once
+#include <stdexcept>
+
 #include "kernels/binning.hpp"
 #include "system/system.hpp"
 
@@ -15,15 +21,26 @@ struct NeighborList {
   int capacity = 16;
   double skin = 0.3;
   Kokkos::View<int*, memory_space> count;
+  Kokkos::View<int*, memory_space> half;        // first slot of row i whose partner j > i
   Kokkos::View<int**, memory_space> neighbors;
-  Kokkos::View<double**, memory_space> spring_x, spring_y;
+  Kokkos::View<int**, memory_space> reverse;    // for k < half(i): slot of i in row nb(i, k)
+  Kokkos::View<double**, memory_space> spring_x, spring_y;         // owner slots only
+  Kokkos::View<double**, memory_space> pair_fx, pair_fy, pair_tj;  // owner slots: the partner's share
 
   void allocate(int n) {
     count = Kokkos::View<int*, memory_space>("sheardem::Neighbor::count", n);
+    half = Kokkos::View<int*, memory_space>("sheardem::Neighbor::half", n);
     neighbors = Kokkos::View<int**, memory_space>("sheardem::Neighbor::neighbors", n, capacity);
+    reverse = Kokkos::View<int**, memory_space>("sheardem::Neighbor::reverse", n, capacity);
     spring_x = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_x", n, capacity);
     spring_y = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_y", n, capacity);
+    pair_fx = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fx", n, capacity);
+    pair_fy = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fy", n, capacity);
+    pair_tj = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_tj", n, capacity);
   }
+
+  // bytes of device memory per particle held by the list
+  std::size_t bytes_per_particle() const { return 2 * sizeof(int) + capacity * (2 * sizeof(int) + 5 * sizeof(double)); }
 
   // Pairs with |r_ij| < r_i + r_j + skin. Springs are left zero (ContactHistory restores them).
   void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
@@ -31,11 +48,18 @@ struct NeighborList {
     if (count.extent(0) != std::size_t(n)) allocate(n);
     for (;;) {
       const int needed = fill(sys, cells, box);
-      if (needed <= capacity) break;
-      capacity = needed + 4;  // grow and retry
+      if (needed > capacity) {
+        capacity = needed + 4;  // grow and retry
+      } else if (capacity > needed + 6) {
+        capacity = needed + 2;  // shrink: short rows keep the used slots on few cache lines
+      } else {
+        break;
+      }
       allocate(n);
     }
     sort_rows(n);
+    if (link_halves(n) != 0)
+      throw std::logic_error("sheardem: the neighbour list is not symmetric (a pair is in one row only)");
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)
@@ -118,6 +142,35 @@ struct NeighborList {
             nb(i, b + 1) = v;
           }
         });
+  }
+
+  // half(i) and reverse(i, k): rows are sorted, so both are searches in short sorted rows.
+  // Returns the number of slots whose partner row lacks i (0 unless the list is not symmetric).
+  int link_halves(int n) {
+    auto count_ = count;
+    auto nb = neighbors;
+    auto h = half;
+    auto rev = reverse;
+    int missing = 0;
+    Kokkos::parallel_reduce(
+        "sheardem::Neighbor::link_halves", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i, int& bad) {
+          const int m = count_(i);
+          int k = 0;
+          for (; k < m && nb(i, k) < i; ++k) {
+            const int j = nb(i, k);
+            int lo = 0, hi = count_(j) - 1;  // i is in row j (the list is symmetric)
+            while (lo < hi) {
+              const int mid = (lo + hi) / 2;
+              if (nb(j, mid) < i) lo = mid + 1;
+              else hi = mid;
+            }
+            rev(i, k) = lo;
+            if (lo >= count_(j) || nb(j, lo) != i) ++bad;
+          }
+          h(i) = k;
+        },
+        missing);
+    return missing;
   }
 };
 

@@ -1,6 +1,6 @@
 // The contact law of the paper (Sec. II): linear spring-dashpot normal and tangential forces,
-// Coulomb slip. A small value type: the force kernel calls evaluate() once per (i, j) slot of the
-// full neighbour list, and a test can call it alone on two disks.
+// Coulomb slip. A small value type: the force kernel calls evaluate() once per pair (in the slot of
+// its owner, kernels/neighbor_list.hpp), and a test can call it alone on two disks.
 //
 // Tangential rule (the same as LAMMPS gran/hooke/history, so the peer comparison is like for like,
 // except at the first step of a sliding contact, see (4)):
@@ -30,17 +30,17 @@ struct ContactInput {
 };
 
 struct ContactOutput {
-  bool touching = false;
-  double fx = 0, fy = 0;     // force on i
-  double ti = 0;             // torque on i (on j: ti * rj / ri)
-  double sx = 0, sy = 0;     // spring after this step
-  double fn = 0;             // normal force (signed, + = repulsive)
-  double xi = 0;             // overlap
-  double vn = 0;             // normal relative velocity
-  double diss_normal = 0;    // energy dissipated this step, by the normal dashpot
-  double diss_tangential = 0;// by the tangential dashpot and sliding (sliding included)
-  double diss_sliding = 0;   // of which on a sliding step (the whole tangential part then)
-  bool sliding = false;
+  bool touching;
+  bool sliding;
+  double fx, fy;             // force on i
+  double ti, tj;             // torques on i and on j (the same sign: tj = ti rj / ri)
+  double sx, sy;             // spring after this step
+  double fn;                 // normal force (signed, + = repulsive)
+  double xi;                 // overlap
+  double vn;                 // normal relative velocity
+  double diss_normal;        // energy dissipated this step, by the normal dashpot
+  double diss_tangential;    // by the tangential dashpot and sliding (sliding included)
+  double diss_sliding;       // of which on a sliding step (the whole tangential part then)
 };
 
 struct ContactLaw {
@@ -49,17 +49,22 @@ struct ContactLaw {
   KOKKOS_INLINE_FUNCTION bool frictional() const { return mu > 0.0 && (k_t > 0.0 || eta_t > 0.0); }
 
   KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, double dt) const {
-    ContactOutput out;
+    ContactOutput out;  // every field is set on each path (no zero-fill of the whole struct)
     const double rsum = in.ri + in.rj;
     const double r2 = in.dx * in.dx + in.dy * in.dy;
     if (r2 >= rsum * rsum) {
       // separated: the spring is cleared, its energy is lost
+      out.touching = out.sliding = false;
+      out.fx = out.fy = out.ti = out.tj = out.sx = out.sy = out.fn = out.xi = out.vn = 0.0;
+      out.diss_normal = out.diss_sliding = 0.0;
       out.diss_tangential = 0.5 * k_t * (in.sx * in.sx + in.sy * in.sy);
       return out;
     }
     out.touching = true;
+    out.sliding = false;
     const double r = kmath::sqrt(r2);
-    const double nx = in.dx / r, ny = in.dy / r;  // from j to i
+    const double inv_r = 1.0 / r;
+    const double nx = in.dx * inv_r, ny = in.dy * inv_r;  // from j to i
     out.xi = rsum - r;
     // velocity of i's contact point relative to j's: dv - (ri wi + rj wj) t, t = z x n
     const double wsum = in.ri * in.wi + in.rj * in.wj;
@@ -69,6 +74,7 @@ struct ContactLaw {
     out.fn = k_n * out.xi - eta_n * out.vn;
     out.diss_normal = eta_n * out.vn * out.vn * dt;
     double fx = out.fn * nx, fy = out.fn * ny;
+    out.sx = out.sy = out.ti = out.tj = out.diss_tangential = out.diss_sliding = 0.0;
     if (frictional()) {
       const double vcn = vcx * nx + vcy * ny;
       const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny;
@@ -81,7 +87,7 @@ struct ContactLaw {
       const double ft2 = ftx * ftx + fty * fty;
       const double cap = mu * kmath::fabs(out.fn);
       if (ft2 > cap * cap) {
-          const double scale = cap / kmath::sqrt(ft2);
+        const double scale = cap / kmath::sqrt(ft2);
         ftx *= scale;
         fty *= scale;
         if (k_t > 0.0) {
@@ -98,7 +104,9 @@ struct ContactLaw {
       fx += ftx;
       fy += fty;
       // torque on i from f_t at its contact point -ri n: (-ri n) x f_t
-      out.ti = -in.ri * (nx * fty - ny * ftx);
+      const double nxft = nx * fty - ny * ftx;
+      out.ti = -in.ri * nxft;
+      out.tj = -in.rj * nxft;  // (rj n) x (-f_t) at j's contact point
     }
     out.fx = fx;
     out.fy = fy;

@@ -22,7 +22,7 @@ struct Box {
       dy += L;
       dx += offset;
     }
-    dx -= L * nearest_integer(dx / L);
+    dx -= L * nearest_integer(dx * (1.0 / L));  // 1/L: hoisted out of the callers' loops
   }
 
   // Round half away from zero by truncation: antisymmetric (n(-a) = -n(a)) and inline on every

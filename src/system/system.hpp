@@ -8,8 +8,8 @@
 
 namespace sheardem {
 
-// Per-particle accumulators written by the force kernel (full neighbour list: each pair adds
-// half its value to each partner, so sums over particles are sums over pairs).
+// Per-particle accumulators written by the force kernel (each pair adds its whole value to its
+// owner, the lower index, so sums over particles are sums over pairs).
 namespace tally {
 // cumulative since the last flush (every step)
 enum Cumulative : int { shear_work = 0, diss_normal, diss_tangential, diss_sliding, n_cumulative };
@@ -17,7 +17,7 @@ enum Cumulative : int { shear_work = 0, diss_normal, diss_tangential, diss_slidi
 enum Instant : int {
   pxx = 0, pxy, pyx, pyy,     // contact virial sum r_a F_b (divide by L^2 for stress)
   elastic_normal, elastic_tangential,
-  contacts, sliding,          // counts (as doubles; a pair counts 1/2 on each side)
+  contacts, sliding,          // counts (as doubles; a pair counts 1 at its owner)
   n_instant
 };
 }  // namespace tally
