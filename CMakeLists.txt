@@ -25,6 +25,25 @@ message(STATUS "Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}; devices: ${Kokkos_D
 include(SheardemDependencies)
 include(SheardemWarnings)
 
+# ---- code generation (docs/performance.md): -fno-math-errno lets sqrt be one instruction (IEEE
+# results unchanged); -march=native uses this CPU's vector units and FMA (measured +20-30 % in
+# particle-steps/s on 2 AMD EPYC cores). Off for binaries that must run on other machines.
+option(SHEARDEM_NATIVE "Compile host code for this machine's CPU (-march=native)" ON)
+include(CheckCXXCompilerFlag)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
+  if(SHEARDEM_NATIVE AND NOT Kokkos_ENABLE_CUDA AND NOT CMAKE_CROSSCOMPILING)
+    check_cxx_compiler_flag(-march=native SHEARDEM_HAS_MARCH_NATIVE)
+    if(SHEARDEM_HAS_MARCH_NATIVE)
+      add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+      # Eigen's AVX-512 paths trip GCC 12's -Wmaybe-uninitialized (false positives); the theory
+      # stage's 4 x 4 matrices gain nothing from them
+      add_compile_definitions(EIGEN_DONT_VECTORIZE)
+    endif()
+  endif()
+endif()
+add_feature_info(native SHEARDEM_HAS_MARCH_NATIVE "-march=native (SHEARDEM_NATIVE)")
+
 configure_file(cmake/sheardem_config.hpp.in ${PROJECT_BINARY_DIR}/generated/sheardem/config.hpp @ONLY)
 
 add_subdirectory(src)
