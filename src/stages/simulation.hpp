@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/stage_clock.hpp"
 #include "deck/params.hpp"
 #include "kernels/contact_history.hpp"
 #include "kernels/forces.hpp"
@@ -83,15 +84,22 @@ class Simulation {
   // One time step: velocity Verlet for the peculiar velocities with the affine shift.
   void step(bool tally_instant = false) {
     const double dgamma = p_.shear.rate * p_.run.dt;
+    Lap<ExecSpace> lap(profile_);                       // (bench only: stage times)
     kick(sys_, iopt_);                                  // c(t + dt/2)
     box_.advance(dgamma);                               // Lees-Edwards offset at t + dt
     const double max_dr2 = drift(sys_, box_, iopt_);    // r(t + dt); the one value read back
     if (!(max_dr2 < 1e299)) fail("a position or velocity is not finite");
+    lap(&StageTimes::integrate);
     dgamma_since_rebuild_ += dgamma;
-    if (force_rebuild_ || 2.0 * std::sqrt(max_dr2) + dgamma_since_rebuild_ * cutoff_ > p_.run.skin) rebuild();
+    if (force_rebuild_ || 2.0 * std::sqrt(max_dr2) + dgamma_since_rebuild_ * cutoff_ > p_.run.skin) {
+      rebuild();                                        // (charges its own stages)
+      lap.reset();
+    }
     compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies
                    ForceOptions{p_.run.dt, dgamma, p_.output.energy_budget, tally_instant});
+    lap(&StageTimes::forces);
     kick(sys_, iopt_);                                  // c(t + dt)
+    lap(&StageTimes::integrate);
     ++step_;
     strain_ = double(step_) * dgamma;                   // no accumulated rounding
   }
@@ -99,17 +107,22 @@ class Simulation {
   // Rebuild the neighbour list (history saved and restored by partner id), reordering the
   // particles every run.reorder_every rebuilds.
   void rebuild() {
+    Lap<ExecSpace> lap(profile_);
     if (list_valid_) history_.save(sys_, list_);
     else if (!history_loaded_) history_.allocate(sys_.n);  // no springs yet
     history_loaded_ = false;
+    lap(&StageTimes::history);
     cells_.build(sys_.x, sys_.y);
     if (p_.run.reorder_every > 0 && rebuilds_ % p_.run.reorder_every == 0) {
       const auto perm = reorder_by_cell(sys_, cells_);
       history_.permute(perm);
       cells_.build(sys_.x, sys_.y);
     }
+    lap(&StageTimes::binning);
     list_.build(sys_, cells_, box_);
+    lap(&StageTimes::neighbors);
     history_.restore(sys_, list_);
+    lap(&StageTimes::history);
     Kokkos::deep_copy(sys_.drx, 0.0);
     Kokkos::deep_copy(sys_.dry, 0.0);
     dgamma_since_rebuild_ = 0.0;
@@ -119,6 +132,9 @@ class Simulation {
   }
 
   void request_rebuild() { force_rebuild_ = true; }
+
+  // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
+  void set_profile(StageTimes* t) { profile_ = t; }
 
   // Sums over the system; flush moves the per-particle cumulative tallies into the budget.
   Totals totals() {
@@ -210,6 +226,7 @@ class Simulation {
   double strain_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0, relax_steps_done_ = 0;
   bool force_rebuild_ = false, list_valid_ = false, history_loaded_ = false;
+  StageTimes* profile_ = nullptr;
 };
 
 }  // namespace sheardem
