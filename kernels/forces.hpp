@@ -47,6 +47,8 @@ void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSp
   const ForceOptions o = opt;
   Kokkos::parallel_for(
       "sheardem::Force::pairs", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
+        (void)cum;  // captured here: CUDA's extended lambdas may not first-capture inside if constexpr
+        (void)ins;
         double f_x = 0.0, f_y = 0.0, t = 0.0;
         double work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
         double pxx = 0.0, pxy = 0.0, pyx = 0.0, pyy = 0.0, en = 0.0, et = 0.0, nct = 0.0, nsl = 0.0;

@@ -24,6 +24,16 @@ target_include_directories(sheardem_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJ
 target_link_libraries(sheardem_core PUBLIC Kokkos::kokkos sheardem_deck sheardem_io fmt::fmt FFTW3::fftw3 Eigen3::Eigen
                       PRIVATE sheardem_warnings)
 
+# CUDA builds compile with nvcc_wrapper; host-only sources (the deck parser, the sweep runner, file
+# I/O: no Kokkos) go to the host compiler alone (`--host-only`), which also keeps toml++ away from
+# nvcc (toml++ 3.3's headers do not compile under nvcc 13).
+if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
+  target_compile_options(sheardem_deck PRIVATE --host-only)
+  target_compile_options(sheardem_io PRIVATE --host-only)
+  file(GLOB _host_only CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
+  set_source_files_properties(${_host_only} PROPERTIES COMPILE_OPTIONS --host-only)
+endif()
+
 file(GLOB SHEARDEM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(sheardem ${SHEARDEM_CLI_SOURCES})
 target_link_libraries(sheardem PRIVATE sheardem_core CLI11::CLI11 sheardem_warnings)
