@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "deck/format.hpp"
+#include "deck/show.hpp"
 #include "deck/prescan.hpp"
 #include "deck/schema.hpp"
 #include "deck/suggest.hpp"
@@ -47,17 +48,7 @@ struct Context {
 };
 
 // A value as the user wrote it, short enough for a one-line message.
-std::string show(const toml::node& n) {
-  if (const auto* v = n.as_floating_point()) return fmt::format("{}", v->get());
-  if (const auto* v = n.as_string()) return deck::toml_string(v->get());
-  if (n.is_table()) return "{...} (a table)";
-  std::ostringstream os;
-  n.visit([&os](const auto& v) { os << v; });
-  std::string s = os.str();
-  for (char& c : s)
-    if (c == '\n') c = ' ';
-  return s.size() > 80 ? s.substr(0, 77) + "..." : s;
-}
+std::string show(const toml::node& n) { return deck::show_node(n); }
 
 // ---- allowed ranges -----------------------------------------------------------------------
 

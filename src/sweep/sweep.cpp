@@ -17,6 +17,7 @@
 
 #include "deck/deck.hpp"
 #include "deck/format.hpp"
+#include "deck/show.hpp"
 #include "deck/prescan.hpp"
 #include "deck/schema.hpp"
 #include "deck/suggest.hpp"
@@ -82,22 +83,7 @@ std::string line_of(const std::string& source, const toml::node& n) {
 }
 
 // A node as the user wrote it, on one short line.
-std::string show(const toml::node& n) {
-  if (const auto* v = n.as_floating_point()) return fmt::format("{}", v->get());
-  if (const auto* v = n.as_string()) return deck::toml_string(v->get());
-  if (const auto* a = n.as_array()) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? ", " : "") + show(*a->get(i));
-    s += "]";
-    return s.size() > 80 ? s.substr(0, 76) + "...]" : s;
-  }
-  std::ostringstream os;
-  n.visit([&os](const auto& v) { os << v; });
-  std::string s = os.str();
-  for (char& c : s)
-    if (c == '\n') c = ' ';
-  return s.size() > 80 ? s.substr(0, 77) + "..." : s;
-}
+std::string show(const toml::node& n) { return deck::show_node(n); }
 
 // "deck.toml:3: [sweep] "system.phi" = [0.84, 0.84]: problem; allowed: ..."
 [[noreturn]] void fail(const std::string& source, const std::string& key, const toml::node& n,
