@@ -39,9 +39,6 @@ struct NeighborList {
     pair_tj = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_tj", n, capacity);
   }
 
-  // bytes of device memory per particle held by the list
-  std::size_t bytes_per_particle() const { return 2 * sizeof(int) + capacity * (2 * sizeof(int) + 5 * sizeof(double)); }
-
   // Pairs with |r_ij| < r_i + r_j + skin. Springs are left zero (ContactHistory restores them).
   void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
     const int n = sys.n;
