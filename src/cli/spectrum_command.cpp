@@ -84,7 +84,7 @@ int run_spectrum(const SpectrumArgs& a, const std::string& command_line) {
     }
   }
   if (!acc || used == 0) throw std::invalid_argument("no configuration in the strain window");
-  acc->write(a.out, a.strain_min, a.strain_max, command_line);
+  acc->write(a.out, a.strain_min, a.strain_max, command_line);  // (summary computed again below: cheap)
   if (!a.quiet) {
     const auto& s = acc->statistics();
     std::printf("# sheardem spectrum: %d samples (%d skipped), N = %d, L = %.6g, grid %d, method %s", used, skipped,
@@ -93,13 +93,21 @@ int run_spectrum(const SpectrumArgs& a, const std::string& command_line) {
       std::printf(", tolerance %.1e, measured error %.2e", a.tol, s.max_error_estimate());
     std::printf("\n# T = m <|c|^2> / 2 = %.6g per particle; L^2 T = %.6g (the large-k plateau)", s.mean_temperature(),
                 L * L * s.mean_temperature());
-    std::printf("\n# anisotropy index 2<E cos4t>/<E> over all shells: %.4f +- %.4f", s.anisotropy_index(),
-                s.anisotropy_index_se());
-    std::printf("\n# k  E(k)  anisotropy 2<E cos4t>/<E>\n");
-    const auto E = s.shell_mean();
-    const auto an = s.anisotropy_mean();
+    const SpectrumSummary sum = s.summary();
+    const auto& an = sum.anisotropy;
+    const auto& er = sum.errors;
+    std::printf("\n# anisotropy A (lattice-unbiased fit, shells >= 3): %.4f +- %.4f (fit %.4f, jackknife %.4f; "
+                "knot-spacing systematic %.4f); shells >= 1: %.4f +- %.4f; equal-|n| cross-check (shells >= 5): "
+                "%.4f +- %.4f; legacy 2<E cos4t>/<E> (biased): %.4f",
+                an.index_j3.A, an.index_j3.se, an.index_j3_se_fit, an.index_j3_se_jackknife, an.systematic,
+                an.index_j1.A, an.index_j1.se, an.cross_check.A, an.cross_check.se, an.legacy.A);
+    std::printf("\n# errors: tau_int %.3g samples, n_eff %.3g, %d jackknife blocks of %.3g samples%s",
+                er.tau_int, er.n_effective, er.groups, er.block_length,
+                er.long_enough ? "" : " (shorter than 5 tau_int: fewer samples than 50 tau_int)");
+    std::printf("\n# k  E(k)  E_se  A_j  A_j_se\n");
     for (int j = 0; j < s.shells(); ++j)
-      std::printf("%.6g %.6g %.4f\n", 2.0 * kPi / L * (j + 1), E[j], an[j]);
+      std::printf("%.6g %.6g %.3g %.4f %.4f\n", 2.0 * kPi / L * (j + 1), sum.shells[j], sum.shells_se[j],
+                  j < an.shells ? an.A[j] : 0.0, j < an.shells ? an.A_se[j] : 0.0);
     std::printf("# wrote %s\n", a.out.c_str());
   }
   return 0;

@@ -1,6 +1,8 @@
 #include "spectrum/statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "io/atomic_write.hpp"
@@ -9,6 +11,7 @@ namespace sheardem::spectrum {
 
 namespace {
 constexpr double kPiHost = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 int round_half_away(double a) { return int(a >= 0 ? std::floor(a + 0.5) : -std::floor(-a + 0.5)); }
 }  // namespace
 
@@ -70,7 +73,8 @@ std::vector<double> RunningStats::standard_error() const {
 }
 
 SpectrumStatistics::SpectrumStatistics(int grid, double L, double mass, int n_particles)
-    : grid_(grid), K_(grid / 2), n_shells_(grid / 2 - 1), L_(L), mass_(mass), n_(n_particles) {
+    : grid_(grid), K_(grid / 2), n_shells_(grid / 2 - 1), L_(L), mass_(mass), n_(n_particles),
+      blocks_(std::size_t(grid) * grid, kBlocks) {
   if (grid < 4 || grid % 2) throw std::invalid_argument("spectrum: the grid must be even and >= 4");
   shell_of_.assign(std::size_t(grid) * grid, 0);
   theta_.assign(shell_of_.size(), 0.0);
@@ -90,8 +94,40 @@ SpectrumStatistics::SpectrumStatistics(int grid, double L, double mass, int n_pa
 void SpectrumStatistics::add(const std::vector<double>& E, const ModeLayout& layout, double strain,
                              double offset, double temperature, double error_estimate) {
   if (E.size() != shell_of_.size()) throw std::invalid_argument("spectrum: map of the wrong size");
-  const int S = n_shells_, H = kHarmonics;
-  std::vector<double> shell(S, 0.0), hc(std::size_t(S) * H, 0.0), hs(std::size_t(S) * H, 0.0);
+  std::vector<double> ky(grid_);
+  for (int a = -K_; a < K_; ++a) ky[a + K_] = layout.shift[a + layout.K] - a * layout.shear;
+  blocks_.add(E);
+  ky_shift_.add(ky);
+  strain_.push_back(strain);
+  offset_.push_back(offset);
+  temperature_.push_back(temperature);
+  error_.push_back(error_estimate);
+  if (error_estimate > max_error_) max_error_ = error_estimate;
+}
+
+std::vector<double> SpectrumStatistics::mean_map() const {
+  std::vector<double> m(blocks_.size(), 0.0);
+  const double n = double(samples());
+  if (n == 0) return m;
+  for (int b = 0; b < blocks_.blocks(); ++b)
+    for (std::size_t i = 0; i < m.size(); ++i) m[i] += blocks_.sum(b)[i];
+  for (double& v : m) v /= n;
+  return m;
+}
+
+std::vector<double> SpectrumStatistics::shell_mean() const {
+  const auto r = reduce(mean_map());
+  return std::vector<double>(r.begin(), r.begin() + n_shells_);
+}
+
+// [shells S][harmonic_cos S x H][harmonic_sin S x H][axes 4 x (K - 1)]
+std::vector<double> SpectrumStatistics::reduce(const std::vector<double>& E) const {
+  const int S = n_shells_, H = kHarmonics, na = K_ - 1;
+  std::vector<double> r(std::size_t(S) * (1 + 2 * H) + 4 * std::size_t(na), 0.0);
+  double* shell = r.data();
+  double* hc = shell + S;
+  double* hs = hc + std::size_t(S) * H;
+  double* axes = hs + std::size_t(S) * H;
   for (std::size_t i = 0; i < E.size(); ++i) {
     const int j = shell_of_[i];
     if (j == 0) continue;
@@ -101,8 +137,6 @@ void SpectrumStatistics::add(const std::vector<double>& E, const ModeLayout& lay
       hs[std::size_t(j - 1) * H + q] += E[i] * std::sin(q * theta_[i]);
     }
   }
-  std::vector<double> aniso(S, 0.0);
-  double num = 0, den = 0;
   for (int j = 0; j < S; ++j) {
     const double c = shell_count_[j + 1];
     shell[j] /= c;
@@ -110,13 +144,7 @@ void SpectrumStatistics::add(const std::vector<double>& E, const ModeLayout& lay
       hc[std::size_t(j) * H + q] /= c;
       hs[std::size_t(j) * H + q] /= c;
     }
-    const double h0 = hc[std::size_t(j) * H], h4 = hc[std::size_t(j) * H + 4];
-    aniso[j] = h0 > 0 ? 2.0 * h4 / h0 : 0.0;
-    num += h4 * c;
-    den += h0 * c;
   }
-  const int na = K_ - 1;
-  std::vector<double> axes(std::size_t(4) * na);
   auto at = [&](int a, int b) { return E[std::size_t(a + K_) * grid_ + (b + K_)]; };
   for (int n = 1; n <= na; ++n) {
     axes[n - 1] = 0.5 * (at(n, 0) + at(-n, 0));
@@ -124,34 +152,183 @@ void SpectrumStatistics::add(const std::vector<double>& E, const ModeLayout& lay
     axes[2 * na + n - 1] = 0.5 * (at(n, n) + at(-n, -n));
     axes[3 * na + n - 1] = 0.5 * (at(n, -n) + at(-n, n));
   }
-  std::vector<double> ky(grid_);
-  for (int a = -K_; a < K_; ++a) ky[a + K_] = layout.shift[a + layout.K] - a * layout.shear;
-  map_.add(E);
-  shells_.add(shell);
-  harm_cos_.add(hc);
-  harm_sin_.add(hs);
-  aniso_.add(aniso);
-  axes_.add(axes);
-  global_aniso_.add({den > 0 ? 2.0 * num / den : 0.0});
-  ky_shift_.add(ky);
-  strain_.push_back(strain);
-  offset_.push_back(offset);
-  temperature_.push_back(temperature);
-  error_.push_back(error_estimate);
-  if (error_estimate > max_error_) max_error_ = error_estimate;
+  return r;
+}
+
+namespace {
+
+// The estimators applied to one map, in one vector (for the jackknife):
+// [A_j (J)][index_j1][index_j3][legacy per shell (S)][legacy index]
+struct Estimates {
+  AnisotropyFit fit;
+  LatticeMap bins;
+  std::vector<double> legacy_shell;
+  double legacy = 0;
+};
+
+}  // namespace
+
+SpectrumSummary SpectrumStatistics::summary() const {
+  SpectrumSummary out;
+  const std::int64_t n = samples();
+  const int S = n_shells_, H = kHarmonics, na = K_ - 1;
+  out.map = mean_map();
+  out.ky_shift_mean = ky_shift_.mean();
+  if (out.ky_shift_mean.empty()) out.ky_shift_mean.assign(grid_, 0.0);
+  const auto& shift = out.ky_shift_mean;
+
+  // legacy ratio 2<E cos4t>/<E> per shell and over all shells, from the reductions
+  auto legacy_of = [&](const std::vector<double>& red, std::vector<double>& per_shell) {
+    const double* hc = red.data() + S;
+    per_shell.assign(S, 0.0);
+    double num = 0, den = 0;
+    for (int j = 0; j < S; ++j) {
+      const double h0 = hc[std::size_t(j) * H], h4 = hc[std::size_t(j) * H + 4], c = shell_count_[j + 1];
+      per_shell[j] = h0 > 0 ? 2.0 * h4 / h0 : 0.0;
+      num += h4 * c;
+      den += h0 * c;
+    }
+    return den > 0 ? 2.0 * num / den : 0.0;
+  };
+  // every estimate of one map as one vector
+  bool fit_ok = true;
+  std::string fit_error;
+  auto estimates = [&](const std::vector<double>& m, AnisotropyFit* keep, LatticeMap* keep_bins) {
+    const std::vector<double> red = reduce(m);
+    std::vector<double> leg;
+    const double legacy = legacy_of(red, leg);
+    std::vector<double> v = m;
+    v.insert(v.end(), red.begin(), red.end());
+    v.insert(v.end(), leg.begin(), leg.end());
+    v.push_back(legacy);
+    if (fit_ok) {
+      try {
+        LatticeMap lm = half_plane_bins(m, grid_, shift);
+        AnisotropyFit f = fit_anisotropy(lm);
+        v.insert(v.end(), f.A.begin(), f.A.end());
+        v.push_back(f.index_j1.A);
+        v.push_back(f.index_j3.A);
+        if (keep) *keep = std::move(f);
+        if (keep_bins) *keep_bins = std::move(lm);
+      } catch (const std::invalid_argument& e) {
+        fit_ok = false;
+        fit_error = e.what();
+      }
+    }
+    return v;
+  };
+  AnisotropyFit fit;
+  LatticeMap bins;
+  const std::vector<double> central = estimates(out.map, &fit, &bins);
+  const std::size_t G2 = out.map.size(), R = central.size() - G2;
+  const std::size_t red_size = std::size_t(S) * (1 + 2 * H) + 4 * std::size_t(na);
+  (void)R;
+
+  // tau_int of the linearised index over the fine blocks (full ones)
+  ErrorSummary& err = out.errors;
+  if (fit_ok && fit.shells >= 3 && blocks_.blocks() >= 4) {
+    std::vector<double> x;
+    for (int b = 0; b < blocks_.blocks(); ++b) {
+      if (blocks_.count(b) != blocks_.block_length()) continue;
+      double v = 0;
+      const double inv = 1.0 / double(blocks_.count(b));
+      for (std::size_t i = 0; i < bins.bins.size(); ++i) {
+        const std::size_t k = bins.bins[i].index;
+        v += fit.gradient_j3[i] * (blocks_.sum(b)[k] * inv / out.map[k] - 1.0);
+      }
+      x.push_back(v);
+    }
+    err.tau_int = std::max(0.5, integrated_autocorrelation_time(x) * double(blocks_.block_length()));
+  }
+  err.n_effective = double(n) / (2.0 * err.tau_int);
+  const double target = std::ceil(5.0 * err.tau_int);
+  int groups = int(std::floor(double(n) / target));
+  err.long_enough = groups >= kMinGroups;
+  groups = std::min({std::max(groups, kMinGroups), kMaxGroups, blocks_.blocks()});
+  err.groups = groups;
+  err.block_length = groups > 0 ? double(n) / groups : 0.0;
+  std::vector<double> jse(central.size(), 0.0);
+  if (groups >= 2) {
+    const auto g = group_blocks(blocks_, groups);
+    jse = jackknife_se(blocks_, g, groups, [&](const std::vector<double>& m) {
+      auto v = estimates(m, nullptr, nullptr);
+      v.resize(central.size(), kNaN);  // a failed refit leaves NaN, never a short vector
+      return v;
+    });
+  }
+  auto part = [](const std::vector<double>& v, std::size_t off, std::size_t len) {
+    return std::vector<double>(v.begin() + std::ptrdiff_t(off), v.begin() + std::ptrdiff_t(off + len));
+  };
+  out.map_se = part(jse, 0, G2);
+  std::size_t off = G2;
+  out.shells = part(central, off, S);
+  out.shells_se = part(jse, off, S);
+  off += S;
+  out.harm_cos = part(central, off, std::size_t(S) * H);
+  out.harm_cos_se = part(jse, off, std::size_t(S) * H);
+  off += std::size_t(S) * H;
+  out.harm_sin = part(central, off, std::size_t(S) * H);
+  out.harm_sin_se = part(jse, off, std::size_t(S) * H);
+  off += std::size_t(S) * H;
+  out.axes = part(central, off, 4 * std::size_t(na));
+  out.axes_se = part(jse, off, 4 * std::size_t(na));
+  off = G2 + red_size;
+  AnisotropySummary& an = out.anisotropy;
+  an.legacy_shell = part(central, off, S);
+  an.legacy_shell_se = part(jse, off, S);
+  off += S;
+  an.legacy = {central[off], jse[off]};
+  off += 1;
+  if (!fit_ok) {
+    an.shells = 0;
+    an.index_j1 = an.index_j3 = an.cross_check = {kNaN, kNaN};
+    an.index_j3_h07 = an.index_j3_h14 = an.systematic = kNaN;
+    an.index_j1_se_fit = an.index_j1_se_jackknife = an.index_j3_se_fit = an.index_j3_se_jackknife = kNaN;
+    return out;
+  }
+  const int J = fit.shells;
+  an.shells = J;
+  an.A = fit.A;
+  an.A_se_fit = fit.A_se;
+  an.A_se_jackknife = part(jse, off, J);
+  an.A_se.resize(J);
+  for (int j = 0; j < J; ++j) an.A_se[j] = std::max(an.A_se_fit[j], an.A_se_jackknife[j]);
+  off += J;
+  an.index_j1_se_fit = fit.index_j1.se;
+  an.index_j1_se_jackknife = jse[off];
+  an.index_j1 = {fit.index_j1.A, std::max(fit.index_j1.se, jse[off])};
+  an.index_j3_se_fit = fit.index_j3.se;
+  an.index_j3_se_jackknife = jse[off + 1];
+  an.index_j3 = {fit.index_j3.A, std::max(fit.index_j3.se, jse[off + 1])};
+  an.n_bins = fit.n_bins;
+  an.iterations = fit.iterations;
+  an.converged = fit.converged;
+  FitOptions o;
+  o.knot_spacing = 0.7;
+  an.index_j3_h07 = fit_anisotropy(bins, o).index_j3.A;
+  o.knot_spacing = 1.4;
+  an.index_j3_h14 = fit_anisotropy(bins, o).index_j3.A;
+  an.systematic = std::max(std::fabs(an.index_j3_h07 - an.index_j3.A), std::fabs(an.index_j3_h14 - an.index_j3.A));
+  an.cross_check = equal_radius_index(bins, 5);
+  return out;
 }
 
 void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta) const {
-  if (map_.n == 0) throw std::runtime_error(path + ": no spectrum samples to write (strain window?)");
+  write(path, meta, summary());
+}
+
+void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta, const SpectrumSummary& s) const {
+  if (samples() == 0) throw std::runtime_error(path + ": no spectrum samples to write (strain window?)");
   const int G = grid_, S = n_shells_, na = K_ - 1;
+  const AnisotropySummary& an = s.anisotropy;
   io::write_hdf5_atomically(path, [&](io::H5File& f) {
     f.write_attr("/", "format", "sheardem-spectrum");
-    f.write_attr("/", "format_version", std::int64_t(1));
+    f.write_attr("/", "format_version", std::int64_t(2));
     f.write_attr("/", "n_particles", std::int64_t(n_));
     f.write_attr("/", "box_length", L_);
     f.write_attr("/", "mass", mass_);
     f.write_attr("/", "grid", std::int64_t(G));
-    f.write_attr("/", "n_samples", std::int64_t(map_.n));
+    f.write_attr("/", "n_samples", std::int64_t(samples()));
     f.write_attr("/", "method", meta.method);
     f.write_attr("/", "tolerance", meta.tolerance);
     f.write_attr("/", "kernel_width", std::int64_t(meta.kernel_width));
@@ -173,9 +350,9 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
     f.write_1d("/grid/kx", k);
     f.write_1d("/grid/ky", k);
     f.write_1d("/grid/index", idx);
-    f.write_1d("/grid/ky_shift_mean", ky_shift_.mean());
-    f.write_2d("/map/E", map_.mean(), G, G);
-    f.write_2d("/map/E_se", map_.standard_error(), G, G);
+    f.write_1d("/grid/ky_shift_mean", s.ky_shift_mean);
+    f.write_2d("/map/E", s.map, G, G);
+    f.write_2d("/map/E_se", s.map_se, G, G);
     std::vector<double> ks(S), cnt(S);
     for (int j = 1; j <= S; ++j) {
       ks[j - 1] = 2.0 * kPiHost / L_ * j;
@@ -183,40 +360,126 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
     }
     f.write_1d("/shells/k", ks);
     f.write_1d("/shells/count", cnt);
-    f.write_1d("/shells/E", shells_.mean());
-    f.write_1d("/shells/E_se", shells_.standard_error());
-    f.write_2d("/shells/harmonic_cos", harm_cos_.mean(), S, kHarmonics);
-    f.write_2d("/shells/harmonic_cos_se", harm_cos_.standard_error(), S, kHarmonics);
-    f.write_2d("/shells/harmonic_sin", harm_sin_.mean(), S, kHarmonics);
-    f.write_2d("/shells/harmonic_sin_se", harm_sin_.standard_error(), S, kHarmonics);
-    f.write_1d("/shells/anisotropy", aniso_.mean());
-    f.write_1d("/shells/anisotropy_se", aniso_.standard_error());
-    f.write_1d("/anisotropy_index", global_aniso_.mean());
-    f.write_1d("/anisotropy_index_se", global_aniso_.standard_error());
+    f.write_1d("/shells/E", s.shells);
+    f.write_1d("/shells/E_se", s.shells_se);
+    f.write_2d("/shells/harmonic_cos", s.harm_cos, S, kHarmonics);
+    f.write_2d("/shells/harmonic_cos_se", s.harm_cos_se, S, kHarmonics);
+    f.write_2d("/shells/harmonic_sin", s.harm_sin, S, kHarmonics);
+    f.write_2d("/shells/harmonic_sin_se", s.harm_sin_se, S, kHarmonics);
+    f.write_1d("/shells/anisotropy_legacy", an.legacy_shell);
+    f.write_1d("/shells/anisotropy_legacy_se", an.legacy_shell_se);
+    f.write_1d("/anisotropy_index", std::vector<double>{an.index_j3.A});
+    f.write_1d("/anisotropy_index_se", std::vector<double>{an.index_j3.se});
+    const int J = an.shells;
+    std::vector<double> shell(J), kj(J);
+    for (int j = 1; j <= J; ++j) {
+      shell[j - 1] = j;
+      kj[j - 1] = 2.0 * kPiHost / L_ * j;
+    }
+    f.write_1d("/anisotropy/shell", shell);
+    f.write_1d("/anisotropy/k", kj);
+    f.write_1d("/anisotropy/A", an.A);
+    f.write_1d("/anisotropy/A_se", an.A_se);
+    f.write_1d("/anisotropy/A_se_fit", an.A_se_fit);
+    f.write_1d("/anisotropy/A_se_jackknife", an.A_se_jackknife);
+    auto one = [&](const std::string& name, double v) { f.write_1d("/anisotropy/" + name, std::vector<double>{v}); };
+    one("index_j1", an.index_j1.A);
+    one("index_j1_se", an.index_j1.se);
+    one("index_j1_se_fit", an.index_j1_se_fit);
+    one("index_j1_se_jackknife", an.index_j1_se_jackknife);
+    one("index_j3", an.index_j3.A);
+    one("index_j3_se", an.index_j3.se);
+    one("index_j3_se_fit", an.index_j3_se_fit);
+    one("index_j3_se_jackknife", an.index_j3_se_jackknife);
+    one("index_j3_h07", an.index_j3_h07);
+    one("index_j3_h14", an.index_j3_h14);
+    one("systematic", an.systematic);
+    one("cross_check_index", an.cross_check.A);
+    one("cross_check_index_se", an.cross_check.se);
+    one("legacy_index", an.legacy.A);
+    one("legacy_index_se", an.legacy.se);
+    f.write_attr("/anisotropy", "method", "spline-log-fit");
+    f.write_attr("/anisotropy", "knot_spacing", an.knot_spacing);
+    f.write_attr("/anisotropy", "n_bins", std::int64_t(an.n_bins));
+    f.write_attr("/anisotropy", "iterations", std::int64_t(an.iterations));
+    f.write_attr("/anisotropy", "converged", std::int64_t(an.converged ? 1 : 0));
+    const ErrorSummary& e = s.errors;
+    f.write_1d("/errors/tau_int", std::vector<double>{e.tau_int});
+    f.write_1d("/errors/n_effective", std::vector<double>{e.n_effective});
+    f.write_1d("/errors/n_blocks", std::vector<double>{double(e.groups)});
+    f.write_1d("/errors/block_length", std::vector<double>{e.block_length});
+    f.write_1d("/errors/blocks_long_enough", std::vector<double>{e.long_enough ? 1.0 : 0.0});
+    std::vector<double> bmaps, bcount;
+    for (int b = 0; b < blocks_.blocks(); ++b) {
+      const double inv = 1.0 / double(blocks_.count(b));
+      for (double v : blocks_.sum(b)) bmaps.push_back(v * inv);
+      bcount.push_back(double(blocks_.count(b)));
+    }
+    f.write_2d("/blocks/E", bmaps, std::size_t(blocks_.blocks()), std::size_t(G) * G);
+    f.write_1d("/blocks/count", bcount);
     std::vector<double> kax(na), kdg(na);
     for (int n = 1; n <= na; ++n) {
       kax[n - 1] = 2.0 * kPiHost / L_ * n;
       kdg[n - 1] = std::sqrt(2.0) * kax[n - 1];
     }
-    const auto am = axes_.mean(), ae = axes_.standard_error();
     auto part = [&](const std::vector<double>& v, int p) {
       return std::vector<double>(v.begin() + std::ptrdiff_t(p) * na, v.begin() + std::ptrdiff_t(p + 1) * na);
     };
     f.write_1d("/axes/k", kax);
-    f.write_1d("/axes/E_kx", part(am, 0));
-    f.write_1d("/axes/E_kx_se", part(ae, 0));
-    f.write_1d("/axes/E_ky", part(am, 1));
-    f.write_1d("/axes/E_ky_se", part(ae, 1));
+    f.write_1d("/axes/E_kx", part(s.axes, 0));
+    f.write_1d("/axes/E_kx_se", part(s.axes_se, 0));
+    f.write_1d("/axes/E_ky", part(s.axes, 1));
+    f.write_1d("/axes/E_ky_se", part(s.axes_se, 1));
     f.write_1d("/axes/k_diagonal", kdg);
-    f.write_1d("/axes/E_diagonal", part(am, 2));
-    f.write_1d("/axes/E_diagonal_se", part(ae, 2));
-    f.write_1d("/axes/E_antidiagonal", part(am, 3));
-    f.write_1d("/axes/E_antidiagonal_se", part(ae, 3));
+    f.write_1d("/axes/E_diagonal", part(s.axes, 2));
+    f.write_1d("/axes/E_diagonal_se", part(s.axes_se, 2));
+    f.write_1d("/axes/E_antidiagonal", part(s.axes, 3));
+    f.write_1d("/axes/E_antidiagonal_se", part(s.axes_se, 3));
     f.write_1d("/samples/strain", strain_);
     f.write_1d("/samples/le_offset", offset_);
     f.write_1d("/samples/temperature", temperature_);
     f.write_1d("/samples/error_estimate", error_);
   });
+}
+
+std::map<std::string, std::vector<double>> SpectrumStatistics::state() const {
+  std::map<std::string, std::vector<double>> s;
+  s["shape"] = {double(grid_), L_, mass_, double(n_)};
+  s["blocks"] = blocks_.state();
+  s["ky_shift_sum"] = ky_shift_.sum;
+  s["ky_shift_sum2"] = ky_shift_.sum2;
+  s["ky_shift_n"] = {double(ky_shift_.n)};
+  s["strain"] = strain_;
+  s["le_offset"] = offset_;
+  s["temperature"] = temperature_;
+  s["error_estimate"] = error_;
+  s["max_error"] = {max_error_};
+  return s;
+}
+
+void SpectrumStatistics::restore(const std::map<std::string, std::vector<double>>& s) {
+  auto get = [&](const char* name) -> const std::vector<double>& {
+    const auto it = s.find(name);
+    if (it == s.end()) throw std::invalid_argument(std::string("spectrum state: no '") + name + "'");
+    return it->second;
+  };
+  const auto& shape = get("shape");
+  if (shape.size() != 4 || int(shape[0]) != grid_ || shape[1] != L_ || shape[2] != mass_ || int(shape[3]) != n_)
+    throw std::invalid_argument("spectrum state: of another grid, box, mass or N than this run's spectrum");
+  BlockSums b(shell_of_.size(), kBlocks);
+  b.restore(get("blocks"));
+  if (b.size() != shell_of_.size()) throw std::invalid_argument("spectrum state: block maps of the wrong size");
+  blocks_ = std::move(b);
+  ky_shift_.sum = get("ky_shift_sum");
+  ky_shift_.sum2 = get("ky_shift_sum2");
+  ky_shift_.n = std::int64_t(get("ky_shift_n").at(0));
+  strain_ = get("strain");
+  offset_ = get("le_offset");
+  temperature_ = get("temperature");
+  error_ = get("error_estimate");
+  max_error_ = get("max_error").at(0);
+  if (strain_.size() != std::size_t(blocks_.samples()))
+    throw std::invalid_argument("spectrum state: sample list and block maps disagree");
 }
 
 }  // namespace sheardem::spectrum

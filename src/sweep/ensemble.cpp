@@ -73,8 +73,10 @@ SpectrumFile read_spectrum(const std::string& path) {
   const io::H5File f = io::H5File::open_read(path);
   if (!f.has_attr("/", "format") || f.read_string_attr("/", "format") != "sheardem-spectrum")
     throw std::runtime_error(path + ": not a sheardem spectrum file (format != \"sheardem-spectrum\")");
-  if (f.read_attr<std::int64_t>("/", "format_version") > 1)
-    throw std::runtime_error(path + ": spectrum format_version newer than 1, which this sheardem writes");
+  const auto version = f.read_attr<std::int64_t>("/", "format_version");
+  if (version != 2)
+    throw std::runtime_error(fmt::format("{}: spectrum format_version {}, this sheardem reads 2 (re-run the point, "
+                                         "or sheardem spectrum on its snapshots)", path, version));
   for (const auto& name : f.attr_names("/")) {
     Attr a;
     a.kind = f.attr_kind("/", name);
@@ -90,6 +92,7 @@ SpectrumFile read_spectrum(const std::string& path) {
       s.datasets[name] = read_dataset(f, name);
       continue;
     }
+    if (name == "/blocks") continue;  // per-run block maps: their number differs between seeds
     for (const auto& leaf : f.children(name)) s.datasets[name + "/" + leaf] = read_dataset(f, name + "/" + leaf);
   }
   return s;

@@ -202,7 +202,7 @@ struct TempDir {
 void synthetic(const std::string& path, double scale, double se, std::int64_t samples, double err, double shift) {
   io::H5File f = io::H5File::create(path);
   f.write_attr("/", "format", "sheardem-spectrum");
-  f.write_attr("/", "format_version", std::int64_t(1));
+  f.write_attr("/", "format_version", std::int64_t(2));
   f.write_attr("/", "n_particles", std::int64_t(64));
   f.write_attr("/", "box_length", 8.5);
   f.write_attr("/", "mass", 1.0);
