@@ -16,5 +16,6 @@ Command add_spectrum_command(CLI::App& parent);  // src/cli/spectrum_command.cpp
 Command add_theory_command(CLI::App& parent);    // src/cli/theory_command.cpp
 Command add_sweep_command(CLI::App& parent);     // src/cli/sweep_command.cpp
 Command add_bench_command(CLI::App& parent);     // src/cli/bench_command.cpp
+Command add_anisotropy_command(CLI::App& parent);  // src/cli/anisotropy_command.cpp
 
 }  // namespace sheardem::cli

@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
 
   const sheardem::cli::Command stages[] = {
       sheardem::cli::add_spectrum_command(app), sheardem::cli::add_theory_command(app),
-      sheardem::cli::add_sweep_command(app), sheardem::cli::add_bench_command(app)};
+      sheardem::cli::add_sweep_command(app), sheardem::cli::add_bench_command(app),
+      sheardem::cli::add_anisotropy_command(app)};
 
   try {
     app.parse(argc, argv);

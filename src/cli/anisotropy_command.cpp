@@ -1,0 +1,112 @@
+// `sheardem anisotropy FILE --map DATASET --kx DATASET --ky DATASET`: the spectrum stage's
+// lattice-unbiased anisotropy (src/spectrum/anisotropy.hpp) of any 2D map on the lattice
+// k = (2 pi / L) n, e.g. a theory.h5 E_l(k); one JSON object on stdout. The one estimator of the
+// project: the plot tool calls this rather than fitting maps itself.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "io/hdf5_file.hpp"
+#include "spectrum/anisotropy.hpp"
+
+namespace sheardem::cli {
+
+namespace {
+
+struct AnisotropyArgs {
+  std::string file, map = "/map/E", kx = "/grid/kx", ky = "/grid/ky";
+  double knot_spacing = 1.0;
+};
+
+// Lattice indices n = k / dk of an axis (dk its smallest positive spacing); throws when the axis
+// is not on a lattice that holds 0.
+std::vector<int> lattice_of(const std::vector<double>& k, const std::string& name) {
+  if (k.size() < 2) throw std::invalid_argument(name + ": fewer than 2 values");
+  double dk = 0;
+  for (std::size_t i = 1; i < k.size(); ++i) {
+    const double d = std::fabs(k[i] - k[i - 1]);
+    if (d > 0 && (dk == 0 || d < dk)) dk = d;
+  }
+  if (!(dk > 0)) throw std::invalid_argument(name + ": no spacing");
+  std::vector<int> n(k.size());
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    const double x = k[i] / dk;
+    n[i] = int(std::lround(x));
+    if (std::fabs(x - n[i]) > 1e-6)
+      throw std::invalid_argument(fmt::format("{}: value {} is not a multiple of the spacing {}", name, k[i], dk));
+  }
+  return n;
+}
+
+std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "NaN"; }
+
+int run_anisotropy(const AnisotropyArgs& a) {
+  const io::H5File f = io::H5File::open_read(a.file);
+  const auto kx = f.read_1d<double>(a.kx), ky = f.read_1d<double>(a.ky);
+  const auto shape = f.shape(a.map);
+  if (shape.size() != 2 || shape[0] != kx.size() || shape[1] != ky.size())
+    throw std::invalid_argument(fmt::format("{}: {} must be a {} x {} map (the lengths of {} and {})", a.file, a.map,
+                                            kx.size(), ky.size(), a.kx, a.ky));
+  const auto E = f.read_2d<double>(a.map, kx.size(), ky.size());
+  const auto map = spectrum::half_plane_bins(E, lattice_of(kx, a.kx), lattice_of(ky, a.ky));
+  spectrum::FitOptions o;
+  o.knot_spacing = a.knot_spacing;
+  const auto fit = spectrum::fit_anisotropy(map, o);
+  const auto cross = spectrum::equal_radius_index(map, 5);
+  spectrum::FitOptions o07 = o, o14 = o;
+  o07.knot_spacing = 0.7 * a.knot_spacing;
+  o14.knot_spacing = 1.4 * a.knot_spacing;
+  const double h07 = spectrum::fit_anisotropy(map, o07).index_j3.A, h14 = spectrum::fit_anisotropy(map, o14).index_j3.A;
+  double spacing = 0;
+  for (std::size_t i = 1; i < kx.size(); ++i) {
+    const double d = std::fabs(kx[i] - kx[i - 1]);
+    if (d > 0 && (spacing == 0 || d < spacing)) spacing = d;
+  }
+  std::string shells;
+  for (int j = 1; j <= fit.shells; ++j)
+    shells += fmt::format("{}{{\"j\": {}, \"k\": {}, \"A\": {}, \"A_se\": {}}}", j > 1 ? ", " : "", j,
+                          num(j * spacing), num(fit.A[j - 1]), num(fit.A_se[j - 1]));
+  std::printf(
+      "{\"file\": \"%s\", \"map\": \"%s\", \"method\": \"spline-log-fit\", \"knot_spacing\": %s, \"n_bins\": %d, "
+      "\"shells\": [%s], \"index_j1\": {\"A\": %s, \"se\": %s}, \"index_j3\": {\"A\": %s, \"se\": %s}, "
+      "\"index_j3_h07\": %s, \"index_j3_h14\": %s, \"systematic\": %s, \"cross_check\": {\"A\": %s, \"se\": %s}, "
+      "\"converged\": %s}\n",
+      a.file.c_str(), a.map.c_str(), num(a.knot_spacing).c_str(), fit.n_bins, shells.c_str(),
+      num(fit.index_j1.A).c_str(), num(fit.index_j1.se).c_str(), num(fit.index_j3.A).c_str(),
+      num(fit.index_j3.se).c_str(), num(h07).c_str(), num(h14).c_str(),
+      num(std::max(std::fabs(h07 - fit.index_j3.A), std::fabs(h14 - fit.index_j3.A))).c_str(),
+      num(cross.A).c_str(), num(cross.se).c_str(), fit.converged ? "true" : "false");
+  return 0;
+}
+
+}  // namespace
+
+Command add_anisotropy_command(CLI::App& parent) {
+  auto args = std::make_shared<AnisotropyArgs>();
+  Command c;
+  c.app = parent.add_subcommand("anisotropy", "lattice-unbiased cos 4 theta anisotropy of a 2D map E(k) (JSON)");
+  c.app->add_option("file", args->file, "HDF5 file holding the map")->required();
+  c.app->add_option("--map", args->map, "the map dataset, [len(kx)][len(ky)] (default /map/E)");
+  c.app->add_option("--kx", args->kx, "its k_x axis (default /grid/kx)");
+  c.app->add_option("--ky", args->ky, "its k_y axis (default /grid/ky)");
+  c.app->add_option("--knot-spacing", args->knot_spacing, "spline knot spacing in ln|n| (default 1)");
+  c.run = [args] {
+    try {
+      if (!(args->knot_spacing > 0) || !(args->knot_spacing <= 10))
+        throw std::invalid_argument(fmt::format("--knot-spacing = {}: allowed 0 < h <= 10", args->knot_spacing));
+      return run_anisotropy(*args);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "sheardem anisotropy: %s\n", e.what());
+      return 2;
+    }
+  };
+  return c;
+}
+
+}  // namespace sheardem::cli
