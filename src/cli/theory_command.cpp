@@ -49,6 +49,11 @@ Command add_theory_command(CLI::App& parent) {
                 k.eta0, k.xi0, k.kappa0, k.eta_phi, k.eta_theta);
     std::printf("R = phi0^2 kappa0 p_phi / (eta0 J^2) = %.6g: mode 1 %s the slowest\n", k.R(),
                 s.mode1_slowest ? "is" : "is NOT");
+    std::printf("k_exceptional = %.6g (closed form), %.6g (L0 numerically)\n", s.k_exceptional,
+                s.k_exceptional_numerical);
+    if (s.fluctuation_unconverged > 0)
+      std::printf("fluctuation: %lld k points without a steady covariance (NaN)\n",
+                  static_cast<long long>(s.fluctuation_unconverged));
     std::printf("wrote %s\n", s.path.c_str());
     return 0;
   };

@@ -578,6 +578,9 @@ TheoryParams read_theory(const Section& s, const Params& p) {
   t.box_length = s.real("box_length", p.system.box_length, above(0));
   t.n_modes = s.integer("n_modes", t.n_modes, closed(1, 2048));
   t.fd_step = s.real("fd_step", t.fd_step, closed(1e-10, 1e-2));
+  t.noise = s.text("noise", t.noise, {"fdt", "shear_stress", "fdt+shear_stress"});
+  t.noise_shear_amplitude = s.real("noise_shear_amplitude", t.noise_shear_amplitude, closed(0, 1e6));
+  t.fluctuation_k_step = s.real("fluctuation_k_step", t.fluctuation_k_step, left_open(0, 0.5));
   t.file = s.text("file", t.file);
   return t;
 }

@@ -90,6 +90,10 @@ struct TheoryParams {
   double box_length = 0;     // L of the lab-frame k-grid k = 2 pi n / L (default: system.box_length)
   std::int64_t n_modes = 32; // |n_x|, |n_y| <= n_modes
   double fd_step = 1e-5;     // relative step of the k_y derivative in Pi (D7)
+  // /fluctuation: noise of the linearised fluctuating hydrodynamics (src/theory/fluctuation.hpp)
+  std::string noise = "fdt";        // "fdt", "shear_stress" or "fdt+shear_stress"
+  double noise_shear_amplitude = 1; // shear_stress: <s_xy s_xy> = 2 a theta0 eta0
+  double fluctuation_k_step = 0.05; // step of k_y along a sheared wave vector, relative to |k|
   std::string file = "theory.h5";  // written into output.dir
 };
 

@@ -166,6 +166,9 @@ void write_theory(Writer& w, const TheoryParams& t) {
   w.real("box_length", t.box_length, "L of the k-grid k = 2 pi n / L, in d_m");
   w.integer("n_modes", t.n_modes, "|n_x|, |n_y| <= n_modes");
   w.real("fd_step", t.fd_step, "relative step of the k_y derivative in Pi (D7)");
+  w.entry("noise", toml_string(t.noise), "\"fdt\", \"shear_stress\" or \"fdt+shear_stress\" (/fluctuation)");
+  w.real("noise_shear_amplitude", t.noise_shear_amplitude, "shear_stress noise: <s_xy s_xy> = 2 a theta0 eta0");
+  w.real("fluctuation_k_step", t.fluctuation_k_step, "k_y step along a sheared wave vector / |k|");
   w.entry("file", toml_string(t.file), "output file in output.dir");
 }
 

@@ -12,12 +12,27 @@
 #include "io/atomic_write.hpp"
 #include "io/timeseries.hpp"
 #include "stages/statistics.hpp"
+#include "theory/maps.hpp"
 #include "theory/modes.hpp"
 
 namespace sheardem::theory {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+void write_modes(io::H5File& f, const std::string& g, const ModeMaps& m, std::size_t side,
+                 const char* construction) {
+  f.create_group(g);
+  f.write_attr(g, "construction", construction);
+  f.write_attr(g, "gauge", "paper: (Psi0^-1(k) psi^(l))_l = 1 with Psi0 of (D4)");
+  f.write_attr(g, "labels", "continued over the grid from the ring |n|_inf = 1 (labelled by the "
+                            "paper basis there) by eigenvector overlap (docs/theory.md)");
+  for (int l = 0; l < 4; ++l) {
+    f.write_2d(fmt::format("{}/E{}", g, l + 1), m.E[l], side, side);
+    f.write_2d(fmt::format("{}/lambda{}_re", g, l + 1), m.lambda_re[l], side, side);
+    f.write_2d(fmt::format("{}/lambda{}_im", g, l + 1), m.lambda_im[l], side, side);
+  }
+}
 }
 
 // mu_c of option B from a simulation: the steady macroscopic friction sigma_xy / p of a sheardem
@@ -103,6 +118,15 @@ StageSummary run_theory_stage(const Params& p) {
       E[4][at] = c.eps * c.eps * (std::norm(tab(1, 0)) + 2 * std::pow(tab(2, 0).imag(), 2));
     }
 
+  // Issue 12: exact modes, first order on the exact L0 basis, fluctuation spectrum, validity.
+  const NoiseSpec noise{noise_from_name(t.noise), t.noise_shear_amplitude};
+  SolverSpec solver;
+  solver.k_step = t.fluctuation_k_step;
+  const TheoryMaps maps = theory_maps(c, dk, static_cast<int>(n), t.fd_step, noise, solver, t.box_length);
+  out.k_exceptional = maps.validity.k_exceptional;
+  out.k_exceptional_numerical = maps.validity.k_exceptional_numerical;
+  out.fluctuation_unconverged = maps.fluctuation.unconverged;
+
   std::filesystem::create_directories(p.output.dir);
   out.path = (std::filesystem::path(p.output.dir) / t.file).string();
   const std::string deck = resolved_toml(p);
@@ -146,6 +170,41 @@ StageSummary run_theory_stage(const Params& p) {
     f.write_1d("/spectra/ky", kaxis);
     for (int l = 0; l < 4; ++l) f.write_2d(fmt::format("/spectra/E{}", l + 1), E[l], side, side);
     f.write_2d("/spectra/E1_leading", E[4], side, side);
+    f.write_attr("/spectra", "construction",
+                 "paper: first order on the small-k basis of App. C/D, Eqs. (6)-(8)");
+
+    write_modes(f, "/exact", maps.exact, side, "exact eigenvectors of L(k) (B19) at fixed k");
+    f.write_attr("/exact", "max_continuity_residual", maps.exact.max_continuity_residual);
+    write_modes(f, "/exact_L0L1", maps.exact_L0L1, side, "exact eigenvectors of L0 + eps L1 at fixed k");
+    f.write_attr("/exact_L0L1", "max_continuity_residual", maps.exact_L0L1.max_continuity_residual);
+    write_modes(f, "/first_order_exact_L0", maps.first_order_exact_L0, side,
+                "first order in eps on the exact L0 eigenbasis, Pi with k_x d/dk_y (B36, D7)");
+
+    const FluctuationMaps& fl = maps.fluctuation;
+    f.create_group("/fluctuation");
+    f.write_2d("/fluctuation/E", fl.E, side, side);
+    f.write_2d("/fluctuation/steps", fl.steps, side, side);
+    f.write_attr("/fluctuation", "noise", name_of(noise.model));
+    f.write_attr("/fluctuation", "noise_description", description_of(noise.model));
+    f.write_attr("/fluctuation", "noise_shear_amplitude", noise.shear_amplitude);
+    f.write_attr("/fluctuation", "operator", "L (B19) along k_y(t) = k_y0 - eps k_x t");
+    f.write_attr("/fluctuation", "E_equipartition", t.box_length * t.box_length * c.theta0);
+    f.write_attr("/fluctuation", "k_step", solver.k_step);
+    f.write_attr("/fluctuation", "unconverged", fl.unconverged);
+
+    const ValidityMaps& v = maps.validity;
+    f.create_group("/validity");
+    f.write_attr("/validity", "k_exceptional", v.k_exceptional);
+    f.write_attr("/validity", "k_exceptional_numerical", v.k_exceptional_numerical);
+    f.write_attr("/validity", "P", v.P);
+    f.write_attr("/validity", "max_eps_a", v.max_eps_a);
+    f.write_attr("/validity", "max_eps_a_exact_L0", v.max_eps_a_exact_L0);
+    f.write_attr("/validity", "max_continuity_residual_paper", v.max_continuity_paper);
+    f.write_2d("/validity/eps_a", v.eps_a_paper, side, side);
+    f.write_2d("/validity/growing", v.growing, side, side);
+    f.write_2d("/validity/growing_L0L1", v.growing_L0L1, side, side);
+    f.write_2d("/validity/merge12", v.merge12, side, side);
+    f.write_2d("/validity/merge12_L0L1", v.merge12_L0L1, side, side);
   });
   return out;
 }

@@ -1,6 +1,7 @@
 // The theory stage as the CLI runs it: deck -> closure -> coefficients -> eigenvalues, tau_l,
 // E_l maps -> one HDF5 file (layout in docs/theory.md).
 #pragma once
+#include <cstdint>
 #include <string>
 
 #include "deck/params.hpp"
@@ -18,6 +19,8 @@ struct StageSummary {
   Coefficients coef;
   bool mode1_slowest = false;  // tau_1 > tau_2, tau_3 at every k of the relaxation line
   std::string path;
+  double k_exceptional = 0, k_exceptional_numerical = 0;  // /validity
+  std::int64_t fluctuation_unconverged = 0;
 };
 
 // Computes everything and writes <output.dir>/<theory.file> atomically.

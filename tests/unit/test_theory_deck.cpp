@@ -35,9 +35,11 @@ void expect_same_theory(const TheoryParams& a, const TheoryParams& b) {
       &TheoryParams::p_phi, &TheoryParams::p_theta, &TheoryParams::eta0, &TheoryParams::eta_phi,
       &TheoryParams::eta_theta, &TheoryParams::xi0, &TheoryParams::kappa0,
       &TheoryParams::omega_phi, &TheoryParams::omega_theta, &TheoryParams::box_length,
-      &TheoryParams::fd_step};
+      &TheoryParams::fd_step, &TheoryParams::noise_shear_amplitude,
+      &TheoryParams::fluctuation_k_step};
   for (auto m : reals) EXPECT_EQ(a.*m, b.*m);
   EXPECT_EQ(a.n_modes, b.n_modes);
+  EXPECT_EQ(a.noise, b.noise);
   EXPECT_EQ(a.file, b.file);
 }
 
@@ -75,6 +77,10 @@ TEST(TheoryDeck, Errors) {
   expect_error("[theory]\nphi_c = 0.9\nphi_inf = 0.85\n", "theory.phi_inf", "phi_c");
   expect_error("[theory]\nn_modes = 0\n", "theory.n_modes", "out of range");
   expect_error("[theory]\nmodes = 3\n", "theory.modes", "n_modes");
+  expect_error("[theory]\nnoise = \"white\"\n", "theory.noise", "fdt+shear_stress");
+  expect_error("[theory]\nnoise_shear_amplitude = -1\n", "theory.noise_shear_amplitude", "out of range");
+  expect_error("[theory]\nfluctuation_k_step = 0\n", "theory.fluctuation_k_step", "out of range");
+  expect_error("[theory]\nfluctuation_k_step = 0.6\n", "theory.fluctuation_k_step", "0.5");
 }
 
 TEST(TheoryDeck, RoundTrip) {
@@ -84,6 +90,8 @@ TEST(TheoryDeck, RoundTrip) {
   expect_round_trip("[theory]\nclosure = \"given\"\np0 = 1.3\np_phi = 0.9\np_theta = 2.1\n"
                     "eta0 = 0.5\neta_phi = 0.7\neta_theta = 0.35\nxi0 = 0.25\nkappa0 = 0.6\n"
                     "omega_theta = -1e-3\nfile = \"t.h5\"\n");
+  expect_round_trip("[theory]\nnoise = \"fdt+shear_stress\"\nnoise_shear_amplitude = 2.5\n"
+                    "fluctuation_k_step = 0.02\n");
 }
 
 TEST(TheoryDeck, ShippedFig3DeckParses) {
