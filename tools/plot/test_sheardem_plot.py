@@ -25,6 +25,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 
 from sheardem_plot import analysis as an  # noqa: E402
+from sheardem_plot import stage  # noqa: E402
 from sheardem_plot.cli import main  # noqa: E402
 
 RATE = 2.5e-3
@@ -79,17 +80,23 @@ def cos4_map(kx, ky, amp, base=1.0, slope=0.0):
     return base * (1 + amp * np.cos(4 * th)) * np.exp(-slope * K)
 
 
-def write_spectrum(path, amp=0.3, A=None, A_se=0.03, grid=64, L=50.0, rel_se=0.02, attrs=None):
-    """Map E = exp(-k) (1 + amp cos 4 theta); the stored index is A (default amp)."""
+def write_spectrum(path, A=0.3, A_se=0.03, grid=64, L=50.0, rel_se=0.02, attrs=None, map_amp=None,
+                   shell_A=None, shell_se=None, index_j1=None, systematic=0.005, tau_int=2.0,
+                   blocks_long_enough=1.0, converged=1, legacy=0.45, version=2):
+    """A spectrum.h5 in the format_version 2 layout (the C++ stage's numbers are made up here:
+    the plot tool must quote them, whatever the map). Map E = exp(-k) (1 + map_amp cos 4 theta),
+    map_amp default A; the per-shell /anisotropy/A default A on every shell."""
     K2 = grid // 2
     idx = np.arange(-K2, K2)
     kx = 2 * np.pi * idx / L
-    E = cos4_map(kx, kx, amp, slope=1.0)
-    sh = an.map_shells(kx, kx, E, E * rel_se)
-    nsh = K2 - 1
+    E = cos4_map(kx, kx, A if map_amp is None else map_amp, slope=1.0)
+    J = K2 - 1
+    ks = 2 * np.pi * np.arange(1, J + 1) / L
+    sA = np.full(J, A) if shell_A is None else np.asarray(shell_A, float)
+    sse = np.full(J, 3 * A_se) if shell_se is None else np.asarray(shell_se, float)
     with h5py.File(path, "w") as f:
         f.attrs["format"] = "sheardem-spectrum"
-        f.attrs["format_version"] = 1
+        f.attrs["format_version"] = version
         f.attrs["n_particles"] = 2048
         f.attrs["box_length"] = L
         f.attrs["grid"] = grid
@@ -105,17 +112,46 @@ def write_spectrum(path, amp=0.3, A=None, A_se=0.03, grid=64, L=50.0, rel_se=0.0
         f["grid/ky_shift_mean"] = np.zeros(grid)
         f["map/E"] = E
         f["map/E_se"] = E * rel_se
-        f["shells/k"] = 2 * np.pi * np.arange(1, nsh + 1) / L
-        f["shells/count"] = np.array(sh["count"][:nsh], dtype=np.int64)
-        f["shells/E"] = np.array(sh["E"][:nsh])
-        f["shells/E_se"] = np.array(sh["E"][:nsh]) * rel_se
-        f["shells/anisotropy"] = np.array(sh["anisotropy"][:nsh])
-        f["shells/anisotropy_se"] = np.array(sh["anisotropy_se"][:nsh])
-        f["anisotropy_index"] = np.array([amp if A is None else A])
+        f["shells/k"] = ks
+        f["shells/count"] = np.full(J, 8, dtype=np.int64)
+        f["shells/E"] = np.exp(-ks)
+        f["shells/E_se"] = np.exp(-ks) * rel_se
+        if version == 1:
+            f["shells/anisotropy"] = sA + legacy
+            f["shells/anisotropy_se"] = sse
+            f["anisotropy_index"] = np.array([legacy])
+            f["anisotropy_index_se"] = np.array([A_se])
+            return
+        f["shells/anisotropy_legacy"] = sA + legacy
+        f["shells/anisotropy_legacy_se"] = sse
+        f["anisotropy_index"] = np.array([A])
         f["anisotropy_index_se"] = np.array([A_se])
+        g = f.create_group("anisotropy")
+        g["shell"] = np.arange(1, J + 1, dtype=float)
+        g["k"] = ks
+        g["A"] = sA
+        g["A_se"] = sse
+        g["A_se_fit"] = 0.8 * sse
+        g["A_se_jackknife"] = sse
+        j1 = A if index_j1 is None else index_j1
+        for k, v in (("index_j1", j1), ("index_j1_se", A_se), ("index_j3", A), ("index_j3_se", A_se),
+                     ("index_j3_h07", A + systematic), ("index_j3_h14", A - systematic / 2),
+                     ("systematic", systematic), ("cross_check_index", A), ("cross_check_index_se", 2 * A_se),
+                     ("legacy_index", legacy), ("legacy_index_se", A_se / 3)):
+            g[k] = np.array([v])
+        g.attrs["method"] = "spline-log-fit"
+        g.attrs["knot_spacing"] = 1.0
+        g.attrs["n_bins"] = 2 * K2 * K2
+        g.attrs["converged"] = converged
+        for k, v in (("tau_int", tau_int), ("n_effective", 50 / (2 * tau_int)), ("n_blocks", 10.0),
+                     ("block_length", 5.0), ("blocks_long_enough", blocks_long_enough)):
+            f[f"errors/{k}"] = np.array([v])
+        f["blocks/E"] = np.tile(E.ravel(), (10, 1))
+        f["blocks/count"] = np.full(10, 5.0)
 
 
-def write_theory(path, amp=0.6, n_modes=32, L=100.0, tau_sign=1.0):
+def write_theory(path, amp=0.6, n_modes=32, L=100.0, tau_sign=1.0, validity=None, exact=False,
+                 fluctuation=False):
     dk = 2 * np.pi / L
     k1 = dk * np.arange(-n_modes, n_modes + 1)
     E1 = cos4_map(k1, k1, amp, slope=0.5)
@@ -141,42 +177,142 @@ def write_theory(path, amp=0.6, n_modes=32, L=100.0, tau_sign=1.0):
             M = M.copy()
             M[n_modes, n_modes] = np.nan
             f[f"spectra/E{l}"] = M.T  # (ky rows) x (kx columns)
+        if validity is not None:
+            g = f.create_group("validity")
+            for kk, v in validity.items():
+                g.attrs[kk] = v
+        if exact:
+            f["exact/E"] = np.stack([E1, E1, E1, E1])
+        if fluctuation:
+            f["fluctuation/E"] = E1
+
+
+FAKE = """#!/usr/bin/python3
+# a stand-in for `sheardem anisotropy` (tests only): answers from $FAKE_SHEARDEM_RESPONSES (JSON,
+# keyed by the --map argument) and logs its argv to $FAKE_SHEARDEM_LOG
+import json, os, sys
+a = sys.argv[1:]
+with open(os.environ["FAKE_SHEARDEM_LOG"], "a") as fh:
+    fh.write(json.dumps(a) + "\\n")
+if not a or a[0] != "anisotropy":
+    sys.exit("fake sheardem: only the anisotropy command")
+m = a[a.index("--map") + 1]
+r = json.loads(os.environ["FAKE_SHEARDEM_RESPONSES"])[m]
+if "exit" in r:
+    print(r["message"], file=sys.stderr)
+    sys.exit(r["exit"])
+sh = [{"j": j + 1, "k": k, "A": A, "A_se": 0.01} for j, (k, A) in enumerate(zip(r["k"], r["A"]))]
+print(json.dumps({"file": a[1], "map": m, "shells": sh, "index_j1": {"A": r["A"][0], "se": 0.01},
+                  "index_j3": {"A": r["A"][2], "se": 0.01}, "systematic": 0.001,
+                  "cross_check": {"A": None, "se": None}, "converged": True}))
+"""
+
+
+class FakeStage:
+    """SHEARDEM_BIN -> a fake `sheardem anisotropy` giving A(k) per map (callables of k)."""
+
+    def __init__(self, d, responses):
+        self.bin = os.path.join(d, "fake-sheardem")
+        self.log = os.path.join(d, "fake.log")
+        with open(self.bin, "w") as fh:
+            fh.write(FAKE)
+        os.chmod(self.bin, 0o755)
+        self.responses = responses
+
+    def __enter__(self):
+        self.old = {k: os.environ.get(k) for k in ("SHEARDEM_BIN", "FAKE_SHEARDEM_LOG", "FAKE_SHEARDEM_RESPONSES")}
+        os.environ["SHEARDEM_BIN"] = self.bin
+        os.environ["FAKE_SHEARDEM_LOG"] = self.log
+        os.environ["FAKE_SHEARDEM_RESPONSES"] = json.dumps(self.responses)
+        return self
+
+    def __exit__(self, *exc):
+        for k, v in self.old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+    def calls(self):
+        if not os.path.exists(self.log):
+            return []
+        with open(self.log) as fh:
+            return [json.loads(l) for l in fh]
+
+
+def shells_response(L=100.0, n=31, A=lambda k: 0.5 + 0 * k):
+    k = 2 * np.pi * np.arange(1, n + 1) / L
+    return {"k": k.tolist(), "A": [float(x) for x in A(k)]}
+
+
+def load_json(path):
+    with open(path) as fh:
+        return json.load(fh)
 
 
 def run(argv):
     buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
         rc = main(argv)
     return rc, buf.getvalue()
 
 
-class Anisotropy(unittest.TestCase):
-    def test_cos4_map_gives_its_amplitude_and_sign(self):
-        kx = 2 * np.pi * np.arange(-32, 32) / 50.0
-        for amp in (0.3, -0.2):
-            sh = an.map_shells(kx, kx, cos4_map(kx, kx, amp))
-            # the least-squares estimator is exact on every lattice shell (shell 1 included)
-            self.assertTrue(np.allclose(sh["anisotropy"], amp, atol=1e-12), (amp, sh["anisotropy"]))
-            self.assertAlmostEqual(sh["index"], amp, delta=1e-12)
-            # the stage's ratio estimator 2<E cos4>/<E> is only right on average over many shells
-            self.assertAlmostEqual(sh["ratio_index"], amp, delta=0.05 * abs(amp))
-            # with a k-dependent amplitude E = exp(-k) (...) the shells are still close
-            sh2 = an.map_shells(kx, kx, cos4_map(kx, kx, amp, slope=1.0))
-            err = np.abs(np.array(sh2["anisotropy"]) - amp)
-            self.assertTrue(np.all(err < 0.15 * abs(amp)), (amp, sh2["anisotropy"]))
+class StageNumbers(unittest.TestCase):
+    """The plot tool quotes the C++ stage's anisotropy (format_version 2) and computes none."""
 
-    def test_lattice_bias_of_the_ratio_estimator(self):
-        kx = 2 * np.pi * np.arange(-32, 32) / 50.0
-        sh = an.map_shells(kx, kx, cos4_map(kx, kx, 0.0))
-        # shell 2 (|n| in [1.5, 2.5)): 4 axis bins (cos 4 theta = 1) and 8 at 26.6 deg
-        self.assertAlmostEqual(sh["ratio"][1], 2 * (4 - 8 * 0.28) / 12, delta=0.01)
-        self.assertAlmostEqual(sh["ratio"][1], sh["ratio_bias"][1], places=12)
-        self.assertLess(abs(sh["anisotropy"][1]), 1e-12)
+    def test_no_python_anisotropy_estimator_left(self):
+        import sheardem_plot
+        pkg = os.path.dirname(sheardem_plot.__file__)
+        src = ""
+        for f in sorted(os.listdir(pkg)):
+            if f.endswith(".py"):
+                with open(os.path.join(pkg, f)) as fh:
+                    src += fh.read()
+        for name in ("set_anisotropy", "ratio_anisotropy", "map_shells", "lattice bias", "cos(4"):
+            self.assertNotIn(name, src, f"a Python anisotropy estimator is back: {name!r}")
 
-    def test_isotropic_map_has_zero_anisotropy(self):
-        kx = 2 * np.pi * np.arange(-32, 32) / 50.0
-        sh = an.map_shells(kx, kx, cos4_map(kx, kx, 0.0, slope=1.0))
-        self.assertLess(abs(sh["index"]), 0.02)
+    def test_quotes_the_file_not_the_map(self):
+        # the map is strongly anisotropic (cos 4 theta amplitude 0.5) but the stage says 0.001 +- 0.005:
+        # every verdict must be the stage's ('absent'), never recomputed from the map
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "spectrum.h5")
+            write_spectrum(p, A=0.001, A_se=0.005, map_amp=0.5, systematic=0.002, tau_int=3.5, legacy=0.4)
+            rc, out = run(["spectrum", p])
+            self.assertEqual(rc, 0, out)
+            s = load_json(os.path.join(d, "spectrum.json"))["spectra"][0]
+            self.assertEqual(s["verdict"], "absent")
+            self.assertEqual(s["anisotropy_index"], 0.001)
+            self.assertEqual(s["anisotropy_index_se"], 0.005)
+            self.assertEqual(s["systematic"], 0.002)
+            self.assertEqual(s["tau_int_samples"], 3.5)
+            self.assertAlmostEqual(s["n_effective"], 50 / 7.0)
+            self.assertEqual(s["legacy_index_biased"], 0.4)
+            self.assertEqual(s["shells"]["A"], [0.001] * 31)
+            self.assertIn("quadrupole absent", out)
+            self.assertIn("tau_int = 3.5 samples", out)
+            self.assertIn("Legacy ratio (lattice-biased, not a verdict)", out)
+
+    def test_version_1_refused_with_the_reason(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "spectrum.h5")
+            write_spectrum(p, version=1)
+            r = subprocess.run([os.path.join(HERE, "sheardem-plot"), "spectrum", p], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("written by an older sheardem", r.stderr)
+            self.assertIn("re-run sheardem spectrum", r.stderr)
+            for cmd in (["fig2", p], ["check", d]):
+                rc, out = run(cmd)
+                self.assertNotEqual(rc, 0, out)
+
+    def test_missing_v2_dataset_names_it(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "spectrum.h5")
+            write_spectrum(p)
+            with h5py.File(p, "r+") as f:
+                del f["errors/tau_int"]
+            r = subprocess.run([os.path.join(HERE, "sheardem-plot"), "spectrum", p], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("tau_int", r.stderr)
 
     def test_verdicts(self):
         self.assertEqual(an.anisotropy_verdict(0.3, 0.03)["verdict"], "present")
@@ -184,64 +320,86 @@ class Anisotropy(unittest.TestCase):
         self.assertEqual(an.anisotropy_verdict(0.001, 0.005)["verdict"], "absent")
         self.assertEqual(an.anisotropy_verdict(0.1, 0.05)["verdict"], "inconclusive")
         self.assertEqual(an.anisotropy_verdict(0.1, float("nan"))["verdict"], "inconclusive")
+        # 5 se, but a knot-spacing systematic of 0.03 brings it to 2.8 sigma
+        self.assertEqual(an.anisotropy_verdict(0.1, 0.02, systematic=0.0)["verdict"], "present")
+        v = an.anisotropy_verdict(0.1, 0.02, systematic=0.03)
+        self.assertEqual(v["verdict"], "inconclusive")
+        self.assertAlmostEqual(v["z"], 0.1 / math.hypot(0.02, 0.03))
+        self.assertEqual(an.anisotropy_verdict(0.3, 0.01, converged=False)["verdict"], "inconclusive")
 
-    def test_spectrum_command_verdict_in_json(self):
+    def test_spectrum_require_quadrupole_exit_status(self):
         with tempfile.TemporaryDirectory() as d:
             p = os.path.join(d, "spectrum.h5")
-            write_spectrum(p, amp=0.3, A_se=0.03)
-            rc, out = run(["spectrum", p])
-            self.assertEqual(rc, 0)
-            js = json.load(open(os.path.join(d, "spectrum.json")))
-            s = js["spectra"][0]
-            self.assertEqual(s["verdict"], "present")
-            self.assertAlmostEqual(s["z"], 10.0, places=6)
-            self.assertAlmostEqual(s["ls_anisotropy_index"], 0.3, delta=0.03)
-            self.assertIn("quadrupole present", out)
-            self.assertTrue(os.path.getsize(os.path.join(d, "spectrum.png")) > 1000)
+            write_spectrum(p, A=0.004, A_se=0.01)
+            rc, out = run(["spectrum", p, "--require-quadrupole"])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("REJECTED", out)
+            write_spectrum(p, A=0.1, A_se=0.01)
+            rc, out = run(["spectrum", p, "--require-quadrupole"])
+            self.assertEqual(rc, 0, out)
 
 
-class AngularComparison(unittest.TestCase):
-    def test_harmonic_ratio_and_correlation(self):
-        kx = 2 * np.pi * np.arange(-32, 32) / 50.0
-        md = an.angular_profile(kx, kx, cos4_map(kx, kx, 0.3), 1.0, 1.3, 8, 0.01 * np.ones((64, 64)))
-        th = an.angular_profile(kx, kx, cos4_map(kx, kx, 0.6), 1.0, 1.3, 8)
-        c = an.compare_profiles(md, th)
-        self.assertAlmostEqual(c["harmonic_ratio"], 0.5, delta=0.02)
-        self.assertGreater(c["correlation"], 0.99)
-        # same shape and amplitude: chi^2 ~ 0
-        c2 = an.compare_profiles(md, md)
-        self.assertLess(c2["chi2_per_bin"], 1e-12)
-        # axes (theta = 0, 90 deg) above the diagonals for A > 0
-        p = np.array(md["profile"])
-        self.assertGreater(p[0], p[2])
-        self.assertGreater(p[4], p[6])
-
-    def test_fig3_json(self):
+class TheoryFig3(unittest.TestCase):
+    def test_fig3_ratio_from_stage_numbers_on_valid_shells(self):
         with tempfile.TemporaryDirectory() as d:
             sp, tp = os.path.join(d, "spectrum.h5"), os.path.join(d, "theory.h5")
-            write_spectrum(sp, amp=0.3, L=50.0)
-            write_theory(tp, amp=0.6, L=100.0, n_modes=64)
-            rc, out = run(["fig3", sp, tp, "--out", os.path.join(d, "f3.png")])
-            self.assertEqual(rc, 0)
-            js = json.load(open(os.path.join(d, "f3.json")))
-            self.assertGreater(js["summary"]["n_shells"], 3)
-            self.assertEqual(js["summary"]["sign_agrees"], js["summary"]["n_shells"])
-            self.assertAlmostEqual(js["summary"]["median_harmonic_ratio"], 0.5, delta=0.05)
-            self.assertGreater(js["summary"]["median_correlation"], 0.95)
+            write_spectrum(sp, A=0.1, A_se=0.01, shell_se=np.full(31, 0.02), L=50.0)
+            write_theory(tp, L=100.0, n_modes=64, exact=True,
+                         validity={"k_exceptional": 1.0, "P": 0.1, "max_eps_a": 0.2})
+            # paper E_1: A = 0.2 below k = 1.0 and -0.4 above; exact E_1: 0.4 everywhere
+            resp = {"/spectra/E1": shells_response(100.0, 63, lambda k: np.where(k < 1.0, 0.2, -0.4)),
+                    "/map": shells_response(100.0, 63, lambda k: 0.4 + 0 * k)}
+            with FakeStage(d, resp) as fake:
+                rc, out = run(["fig3", sp, tp, "--out", os.path.join(d, "f3.png")])
+                self.assertEqual(rc, 0, out)
+                maps = [c[c.index("--map") + 1] for c in fake.calls()]
+            self.assertEqual(maps, ["/spectra/E1", "/map"])
+            js = load_json(os.path.join(d, "f3.json"))
+            paper = js["comparisons"]["paper E1"]["summary"]
+            # MD shells of L = 50 with k < 1: j = 1..7 (k_j = 0.126 j)
+            self.assertEqual(paper["n_valid_shells"], 7)
+            self.assertAlmostEqual(paper["ratio"], 0.5, places=6)
+            self.assertAlmostEqual(paper["ratio_se"], 0.02 / 0.2 / math.sqrt(7), places=6)
+            self.assertAlmostEqual(js["comparisons"]["exact E1"]["summary"]["ratio"], 0.25, places=6)
+            self.assertEqual(js["md_anisotropy_index"], 0.1)
+
+    def test_fig3_without_validity_gives_no_agreement_number(self):
+        with tempfile.TemporaryDirectory() as d:
+            sp, tp = os.path.join(d, "spectrum.h5"), os.path.join(d, "theory.h5")
+            write_spectrum(sp, A=0.1, A_se=0.01)
+            write_theory(tp, L=100.0, n_modes=64)
+            with FakeStage(d, {"/spectra/E1": shells_response(100.0, 63)}):
+                rc, out = run(["fig3", sp, tp, "--out", os.path.join(d, "f3.png")])
+            self.assertEqual(rc, 0, out)
+            js = load_json(os.path.join(d, "f3.json"))
+            self.assertFalse(js["summary"]["theory_usable"])
+            self.assertEqual(js["summary"]["n_valid_shells"], 0)
+            self.assertIsNone(js["summary"]["ratio"])
+            self.assertIn("no /validity", out)
+
+    def test_stage_error_is_an_input_error(self):
+        with tempfile.TemporaryDirectory() as d:
+            tp = os.path.join(d, "theory.h5")
+            write_theory(tp)
+            with FakeStage(d, {"/spectra/E1": {"exit": 2, "message": "theory.h5: /spectra/E1 is not 2D"}}):
+                with self.assertRaises(Exception) as cm:
+                    stage.anisotropy_of_map(tp, "/spectra/E1")
+            self.assertIn("is not 2D", str(cm.exception))
+            self.assertIn("exited 2", str(cm.exception))
 
 
 class Check(unittest.TestCase):
-    def make_run(self, d, profile=None, amp=0.3, A_se=0.03):
+    def make_run(self, d, profile=None, amp=0.3, A_se=0.03, **kw):
         for i, s in enumerate((0.5, 1.0)):
             write_snapshot(os.path.join(d, f"snapshot_{i:06d}.h5"), strain=s, profile=profile, seed=i)
-        write_spectrum(os.path.join(d, "spectrum.h5"), amp=amp, A_se=A_se)
+        write_spectrum(os.path.join(d, "spectrum.h5"), A=amp, A_se=A_se, **kw)
 
     def test_linear_profile_passes(self):
         with tempfile.TemporaryDirectory() as d:
             self.make_run(d)
             rc, out = run(["check", d, "--json", os.path.join(d, "c.json")])
             self.assertEqual(rc, 0, out)
-            js = json.load(open(os.path.join(d, "c.json")))
+            js = load_json(os.path.join(d, "c.json"))
             prof = [c for c in js["checks"] if c["check"] == "profile"]
             self.assertEqual(len(prof), 2)
             for c in prof:
@@ -278,22 +436,107 @@ class Check(unittest.TestCase):
             rc, out = run(["check", d, "--require-quadrupole"])
             self.assertEqual(rc, 1, out)
 
+    def test_require_quadrupole_uses_the_j3_index(self):
+        # shells 1-2 carry a strong index_j1 (0.3 +- 0.01); the verdict must use j >= 3 (0.01 +- 0.01)
+        with tempfile.TemporaryDirectory() as d:
+            self.make_run(d, amp=0.01, A_se=0.01, index_j1=0.3)
+            rc, out = run(["check", d, "--require-quadrupole", "--json", os.path.join(d, "c.json")])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("[FAIL] anisotropy", out)
+            self.assertIn("rejected", out)
+            c = [c for c in load_json(os.path.join(d, "c.json"))["checks"] if c["check"] == "anisotropy"][0]
+            self.assertEqual(c["A"], 0.01)
+            self.assertEqual(c["index_j1"], 0.3)
+        with tempfile.TemporaryDirectory() as d:
+            self.make_run(d, amp=0.1, A_se=0.01, index_j1=-0.3)
+            rc, out = run(["check", d, "--require-quadrupole"])
+            self.assertEqual(rc, 0, out)
+            # n-sigma option kept: 10 sigma asked, 9.9 given (systematic 0.005 in quadrature)
+            rc, out = run(["check", d, "--require-quadrupole", "--n-sigma", "10"])
+            self.assertEqual(rc, 1, out)
+
+    def test_sign_flip_must_be_consistent(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.make_run(d, amp=0.1, A_se=0.01)
+            p = os.path.join(d, "spectrum.h5")
+            with h5py.File(p, "r+") as f:  # only the root index flipped: the file contradicts itself
+                f["anisotropy_index"][...] = -f["anisotropy_index"][...]
+            rc, out = run(["check", d])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("contradicts itself", out)
+            with h5py.File(p, "r+") as f:  # both flipped (the CI's sign control): resolved, wrong sign
+                f["anisotropy/index_j3"][...] = -f["anisotropy/index_j3"][...]
+            rc, out = run(["check", d])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("sign opposite to the paper's", out)
+
+    def test_short_blocks_and_unconverged_fit_are_said(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.make_run(d, amp=0.1, A_se=0.01, blocks_long_enough=0.0)
+            rc, out = run(["check", d])
+            self.assertIn("WARNING: blocks shorter than 5 tau_int", out)
+        with tempfile.TemporaryDirectory() as d:
+            self.make_run(d, amp=0.1, A_se=0.01, converged=0)
+            rc, out = run(["check", d, "--require-quadrupole"])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("did not converge", out)
+
     def test_theory_checks(self):
+        pos = lambda k: 0.5 + 0 * k  # noqa: E731
         with tempfile.TemporaryDirectory() as d:
             self.make_run(d)
             tp = os.path.join(d, "theory.h5")
-            write_theory(tp, amp=0.6)
-            rc, out = run(["check", d, "--theory", tp])
-            self.assertEqual(rc, 0, out)
-            self.assertIn("[PASS] theory E1 quadrupole", out)
-            write_theory(tp, amp=-0.6)
-            rc, out = run(["check", d, "--theory", tp])
+            ok = {"k_exceptional": 0.3, "P": 0.05, "max_eps_a": 0.4}
+            # valid first order: E_1 positive below k* = 0.3, negative above (past k* it may be)
+            write_theory(tp, validity=ok)
+            resp = {"/spectra/E1": shells_response(100.0, 31, lambda k: np.where(k < 0.3, 0.5, -0.5))}
+            with FakeStage(d, resp) as fake:
+                rc, out = run(["check", d, "--theory", tp, "--json", os.path.join(d, "c.json")])
+                self.assertEqual(rc, 0, out)
+                self.assertIn("[PASS] theory E1 quadrupole", out)
+                self.assertEqual(fake.calls()[0], ["anisotropy", tp, "--map", "/spectra/E1", "--kx", "/spectra/kx",
+                                                   "--ky", "/spectra/ky"])
+            c = [c for c in load_json(os.path.join(d, "c.json"))["checks"]
+                 if c["check"] == "theory E1 quadrupole"][0]
+            self.assertEqual(c["shells"], 4)  # k_j = 0.0628 j < 0.3: j = 1..4
+            # --theory-k-max narrows further
+            with FakeStage(d, resp):
+                rc, out = run(["check", d, "--theory", tp, "--theory-k-max", "0.15", "--json", os.path.join(d, "c.json")])
+            c = [c for c in load_json(os.path.join(d, "c.json"))["checks"]
+                 if c["check"] == "theory E1 quadrupole"][0]
+            self.assertEqual(c["shells"], 2)
+            # negative below k*: fails
+            with FakeStage(d, {"/spectra/E1": shells_response(100.0, 31, lambda k: np.where(k < 0.2, 0.5, -0.5))}):
+                rc, out = run(["check", d, "--theory", tp])
             self.assertEqual(rc, 1, out)
             self.assertIn("[FAIL] theory E1 quadrupole", out)
-            write_theory(tp, amp=0.6, tau_sign=-1.0)
-            rc, out = run(["check", d, "--theory", tp])
+            # first order invalid (issue 12: max |eps a| = 192 at the CI deck): skipped, said why
+            write_theory(tp, validity={"k_exceptional": 0.3, "P": 0.05, "max_eps_a": 192.0})
+            with FakeStage(d, {"/spectra/E1": shells_response(100.0, 31, lambda k: -0.5 + 0 * k)}):
+                rc, out = run(["check", d, "--theory", tp])
+            self.assertEqual(rc, 0, out)
+            self.assertIn("[SKIP] theory E1 quadrupole", out)
+            self.assertIn("max |eps a| = 192 >= 1", out)
+            self.assertNotIn("[PASS] theory E1 quadrupole", out)
+            # no /validity (older theory.h5): skipped, said why
+            write_theory(tp)
+            with FakeStage(d, {"/spectra/E1": shells_response(100.0, 31, pos)}):
+                rc, out = run(["check", d, "--theory", tp])
+            self.assertEqual(rc, 0, out)
+            self.assertIn("[SKIP] theory E1 quadrupole", out)
+            self.assertIn("no /validity", out)
+            self.assertIn("1 skipped", out)
+            write_theory(tp, tau_sign=-1.0, validity=ok)
+            with FakeStage(d, {"/spectra/E1": shells_response(100.0, 31, pos)}):
+                rc, out = run(["check", d, "--theory", tp])
             self.assertEqual(rc, 1, out)
             self.assertIn("[FAIL] theory tau", out)
+
+    def test_a_check_of_skips_only_fails(self):
+        rep = __import__("sheardem_plot.checks", fromlist=["Report"]).Report()
+        with contextlib.redirect_stdout(io.StringIO()):
+            rep.skip("x", "nothing applied")
+        self.assertFalse(rep.ok)
 
 
 class Figures(unittest.TestCase):
@@ -303,14 +546,14 @@ class Figures(unittest.TestCase):
             write_snapshot(os.path.join(d, "snapshot_000002.h5"), n=2048, L=50.0, strain=1.0, seed=1)
             rc, out = run(["fig1", d])
             self.assertEqual(rc, 0)
-            js = json.load(open(os.path.join(d, "fig1.json")))
+            js = load_json(os.path.join(d, "fig1.json"))
             self.assertEqual([p["strain"] for p in js["panels"]], [0.5, 1.0])
             self.assertEqual(js["panels"][0]["drawn"], "all particles")
             rc, out = run(["fig1", d, "--max-arrows", "1024", "--out", os.path.join(d, "c.png")])
-            self.assertIn("coarse-grained", json.load(open(os.path.join(d, "c.json")))["panels"][0]["drawn"])
+            self.assertIn("coarse-grained", load_json(os.path.join(d, "c.json"))["panels"][0]["drawn"])
             rc, out = run(["fig5", d])
             self.assertEqual(rc, 0)
-            js = json.load(open(os.path.join(d, "fig5.json")))
+            js = load_json(os.path.join(d, "fig5.json"))
             for p in js["panels"]:
                 self.assertAlmostEqual(p["slope"] / p["rate"], 1.0, delta=0.03)
 
@@ -321,8 +564,8 @@ class Figures(unittest.TestCase):
                 for rate in (2.5e-5, 2.5e-3):
                     name = f"p{len(pts)}"
                     os.makedirs(os.path.join(d, name))
-                    write_spectrum(os.path.join(d, name, "spectrum.h5"), amp=0.3 if phi > 0.82 else 0.0,
-                                   A=None, A_se=0.03)
+                    write_spectrum(os.path.join(d, name, "spectrum.h5"), A=0.3 if phi > 0.82 else 0.0,
+                                   A_se=0.03, tau_int=4.0)
                     pts.append(name)
                     vals.append([phi, rate])
             with h5py.File(os.path.join(d, "sweep.h5"), "w") as f:
@@ -333,19 +576,33 @@ class Figures(unittest.TestCase):
                 f["points/values"] = np.array(vals)
             rc, out = run(["fig2", d])
             self.assertEqual(rc, 0, out)
-            js = json.load(open(os.path.join(d, "fig2.json")))
+            js = load_json(os.path.join(d, "fig2.json"))
             self.assertEqual(js["layout"], [2, 2])
             a = [p for p in js["panels"] if p["panel"] == "a"][0]
             self.assertEqual((a["phi0"], a["rate"]), (0.84, 2.5e-5))
             self.assertEqual(a["label_source"], "sweep index")
             self.assertEqual(a["verdict"]["verdict"], "present")
+            # the stage's numbers, quoted: index, se, systematic, tau_int, n_effective
+            self.assertEqual((a["anisotropy_index"], a["anisotropy_index_se"], a["systematic"]), (0.3, 0.03, 0.005))
+            self.assertEqual((a["tau_int_samples"], a["n_effective"]), (4.0, 6.25))
+            self.assertIn("tau_int = 4 samples", out)
+
+    def test_fig1_json_quotes_the_run_spectrum(self):
+        with tempfile.TemporaryDirectory() as d:
+            write_snapshot(os.path.join(d, "snapshot_000001.h5"), n=512, L=25.0, strain=1.0)
+            write_spectrum(os.path.join(d, "spectrum.h5"), A=0.07, A_se=0.011, tau_int=5.0)
+            rc, out = run(["fig1", d])
+            self.assertEqual(rc, 0, out)
+            r = load_json(os.path.join(d, "fig1.json"))["panels"][0]["run_spectrum"]
+            self.assertEqual((r["anisotropy_index"], r["anisotropy_index_se"], r["tau_int_samples"]), (0.07, 0.011, 5.0))
+            self.assertEqual(r["verdict"]["verdict"], "present")
 
     def test_fig2_labels_from_attributes(self):
         with tempfile.TemporaryDirectory() as d:
             p = os.path.join(d, "spectrum.h5")
             write_spectrum(p, attrs={"phi": 0.7, "rate": 2.5e-4})
             rc, out = run(["fig2", p])
-            js = json.load(open(os.path.join(d, "fig2.json")))
+            js = load_json(os.path.join(d, "fig2.json"))
             self.assertEqual((js["panels"][0]["phi0"], js["panels"][0]["rate"]), (0.7, 2.5e-4))
             self.assertEqual(js["panels"][0]["label_source"], "attributes")
 
@@ -355,7 +612,7 @@ class Figures(unittest.TestCase):
             write_theory(tp)
             rc, out = run(["fig6", tp])
             self.assertEqual(rc, 0)
-            js = json.load(open(os.path.join(d, "fig6.json")))
+            js = load_json(os.path.join(d, "fig6.json"))
             self.assertTrue(js["mode1_slowest_everywhere"])
             for s in js["tau_loglog_slope_small_k"]:
                 self.assertAlmostEqual(s, -2.0, places=6)
@@ -368,6 +625,84 @@ class Figures(unittest.TestCase):
             r = subprocess.run([os.path.join(HERE, "sheardem-plot"), "spectrum", p], capture_output=True, text=True)
             self.assertEqual(r.returncode, 2, r.stderr)
             self.assertIn("expected 'sheardem-spectrum'", r.stderr)
+
+
+class SyntheticField(unittest.TestCase):
+    """tools/synthetic/gaussian_field.py: the null/planted input of the CI negative control."""
+
+    @staticmethod
+    def gf():
+        sys.path.insert(0, os.path.join(HERE, "..", "synthetic"))
+        import gaussian_field
+        return gaussian_field
+
+    def mode_power(self, A0, frames=120, seed=3):
+        """<|sum_i u_i exp(-i k.r_i)|^2> at the |n| = 5 lattice vectors on the axes, (5, 0) (0, 5),
+        and at 53 deg, (3, 4) (4, 3) (3, -4) (4, -3): a test helper reading two mode groups, not an
+        anisotropy estimator."""
+        gf = self.gf()
+        L = 40.0
+        axes = np.array([[5, 0], [0, 5]])
+        off = np.array([[3, 4], [4, 3], [3, -4], [4, -3]])
+        pa = po = 0.0
+        for pos, vel in gf.frames(2048, frames, L=L, spectrum="flat", a0=A0, n_max=8, seed=seed):
+            u = vel[:, 0] + 1j * vel[:, 1]
+            for grp, acc in ((axes, "a"), (off, "o")):
+                F = np.exp(-1j * pos @ (2 * np.pi * grp.T / L)).T @ u
+                if acc == "a":
+                    pa += float(np.mean(np.abs(F) ** 2))
+                else:
+                    po += float(np.mean(np.abs(F) ** 2))
+        return pa / po
+
+    def test_planted_and_isotropic_mode_variances(self):
+        gf = self.gf()
+        n = np.array([[5, 0], [3, 4], [0, 5]])
+        v = gf.mode_variance(n, 40.0, "k-2", a0=0.0)
+        self.assertAlmostEqual(v[0], v[1], places=12)
+        c = math.cos(4 * math.atan2(4, 3))
+        v = gf.mode_variance(n, 40.0, "flat", a0=0.5)
+        self.assertAlmostEqual(v[0] / v[1], 1.5 / (1 + 0.5 * c), places=12)
+        self.assertAlmostEqual(v[2], v[0], places=12)
+        # the modes: half plane, circle |n| <= n_max, no k = 0, no mirror pair twice
+        m = gf.modes(8)
+        self.assertTrue(np.all(np.hypot(m[:, 0], m[:, 1]) <= 8) and len(m) == len({tuple(x) for x in m}))
+        self.assertFalse(any((-a, -b) in {tuple(x) for x in m} for a, b in m))
+        with self.assertRaises(ValueError):
+            gf.mode_variance(n, 40.0, "flat", a0=1.2)
+
+    def test_field_at_particles_has_the_planted_ratio(self):
+        c = math.cos(4 * math.atan2(4, 3))
+        r0 = self.mode_power(0.0)
+        r5 = self.mode_power(0.5)
+        # white floor of random positions: ~ N u^2 per mode against ~ N^2 sigma^2 (N / modes ~ 20)
+        self.assertAlmostEqual(r0, 1.0, delta=0.2)
+        self.assertAlmostEqual(r5, 1.5 / (1 + 0.5 * c), delta=0.4)
+
+    def test_dump_layout_and_seed(self):
+        gf = self.gf()
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "f.dump")
+            r = subprocess.run([sys.executable, os.path.join(HERE, "..", "synthetic", "gaussian_field.py"),
+                                "--n", "64", "--frames", "3", "--n-max", "4", "--seed", "5", "--out", p],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(p) as fh:
+                lines = fh.read().splitlines()
+            self.assertEqual(len(lines), 3 * (9 + 64))
+            L = gf.box_length(64, 0.84)
+            self.assertEqual(lines[4], "ITEM: BOX BOUNDS xy xz yz pp pp pp")
+            lo, hi, xy = (float(x) for x in lines[5].split())
+            self.assertEqual((lo, xy), (0.0, 0.0))
+            self.assertAlmostEqual(hi, L, places=12)
+            self.assertEqual(lines[8], "ITEM: ATOMS id x y vx vy")
+            rows = np.array([[float(x) for x in l.split()] for l in lines[9:73]])
+            self.assertEqual(rows.shape, (64, 5))
+            self.assertTrue(np.all((rows[:, 1:3] >= 0) & (rows[:, 1:3] < L)))
+            pos, vel = next(gf.frames(64, 1, n_max=4, seed=5))
+            self.assertTrue(np.allclose(rows[:, 3:5], vel, rtol=1e-9, atol=1e-15))
+            pos2, vel2 = next(gf.frames(64, 1, n_max=4, seed=6))
+            self.assertFalse(np.allclose(vel, vel2))
 
 
 if __name__ == "__main__":

@@ -3,12 +3,15 @@
 Checks (thresholds and why: docs/plots.md):
  1. profile: for every snapshot at strain >= min_strain, u_x(y) binned in y is a straight line
     with slope within slope_tol of the deck's shear rate and R^2 >= r2_min;
- 2. anisotropy: the run's spectrum.h5 has a finite anisotropy_index and a finite, positive se;
-    if |A|/se >= nsig its sign must be the paper's (A > 0); if it is not resolved the check
-    passes with the verdict 'inconclusive' and A/se printed (--require-quadrupole makes that a
-    failure);
- 3. theory (with --theory): E_1 finite at every k != 0, the least-squares cos 4 theta anisotropy
-    of E_1 positive on every full shell (or those with k <= --theory-k-max), tau finite and positive.
+ 2. anisotropy: the run's spectrum.h5 (format_version 2) has a finite anisotropy_index (the
+    stage's unbiased index over shells j >= 3) with a finite se > 0, equal to /anisotropy/index_j3;
+    if |A|/sigma >= nsig (sigma: se and the knot-spacing systematic in quadrature) its sign must be
+    the paper's (A > 0); unresolved it passes as 'inconclusive' with A/sigma printed
+    (--require-quadrupole makes anything but 'present' a failure);
+ 3. theory (with --theory): E_1 finite at every k != 0; where first order holds (theory.h5
+    /validity: max_eps_a < 1) the stage's per-shell cos 4 theta amplitude of E_1
+    (`sheardem anisotropy`) positive on every shell with k < k_exceptional (and <= --theory-k-max);
+    else that requirement is SKIPPED with the reason printed; tau finite and positive.
 """
 import json
 import math
@@ -17,7 +20,7 @@ import os
 import numpy as np
 
 from . import analysis as an
-from . import h5io
+from . import h5io, stage
 from .common import clean, pm
 
 
@@ -29,9 +32,14 @@ class Report:
         self.items.append({"check": name, "ok": bool(ok), "message": msg, **num})
         print(f"[{'PASS' if ok else 'FAIL'}] {name}: {msg}", flush=True)
 
+    def skip(self, name, msg, **num):
+        """A requirement not applied, with the reason (never a silent pass)."""
+        self.items.append({"check": name, "ok": True, "skipped": True, "message": msg, **num})
+        print(f"[SKIP] {name}: {msg}", flush=True)
+
     @property
     def ok(self):
-        return all(i["ok"] for i in self.items) and bool(self.items)
+        return all(i["ok"] for i in self.items) and any(not i.get("skipped") for i in self.items)
 
 
 def check_profile(rep, rundir, slope_tol, r2_min, nbins, min_strain):
@@ -66,24 +74,34 @@ def check_anisotropy(rep, spec_path, nsig, a_min, require):
         rep.add("anisotropy", False, f"{spec_path}: no spectrum file (run with [spectrum] enabled = true)")
         return
     s = h5io.Spectrum(spec_path)
+    num = s.anisotropy_summary()
+    num.pop("shells")
     finite = math.isfinite(s.A) and math.isfinite(s.A_se) and s.A_se > 0
     if not finite:
         rep.add("anisotropy", False, f"{spec_path}: anisotropy_index = {s.A}, se = {s.A_se} (need finite, se > 0)",
-                A=s.A, se=s.A_se)
+                **num)
         return
-    v = an.anisotropy_verdict(s.A, s.A_se, nsig, a_min)
-    base = (f"A = {pm(s.A, s.A_se)}, A/se = {v['z']:.2f} over {s.n_samples} samples "
-            f"(strain {s.strain_min:g}..{s.strain_max:g}): {v['text']}")
+    j3 = s.aniso["index_j3"]
+    if not (math.isfinite(j3) and abs(j3 - s.A) <= 1e-9 * max(1.0, abs(s.A))):
+        rep.add("anisotropy", False, f"{spec_path}: /anisotropy_index = {s.A!r} but /anisotropy/index_j3 = {j3!r}: "
+                "the file contradicts itself (docs/spectrum.md: the index is the j >= 3 one)", **num)
+        return
+    v = an.spectrum_verdict(s, nsig, a_min)
+    base = (f"A(j >= 3) = {pm(s.A, s.A_se)} (fit se {s.aniso['index_j3_se']:.2g}; systematic "
+            f"{s.systematic:.2g}), A/sigma = {v['z']:.2f} over {s.n_samples} samples (strain {s.strain_min:g}.."
+            f"{s.strain_max:g}; {s.error_note()}): {v['text']}")
+    num.update(v)
     if v["verdict"] == "present":
-        rep.add("anisotropy", True, base + " — the paper's sign", **v)
+        rep.add("anisotropy", True, base + " — the paper's sign", **num)
     elif v["verdict"] == "opposite":
-        rep.add("anisotropy", False, base + " — resolved with the sign opposite to the paper's (A > 0)", **v)
+        rep.add("anisotropy", False, base + " — resolved with the sign opposite to the paper's (A > 0)", **num)
     elif require:
-        rep.add("anisotropy", False, base + f" — --require-quadrupole needs A/se >= {nsig:g}", **v)
+        rep.add("anisotropy", False, base + f" — --require-quadrupole needs 'present' (A/sigma >= {nsig:g}): "
+                "rejected", **num)
     else:
         sign = "positive" if s.A > 0 else "negative"
         rep.add("anisotropy", True, base + f" — sign {sign} but not resolved at {nsig:g} sigma; the verdict is "
-                "reported as a number (use --require-quadrupole on a run long/large enough to resolve it)", **v)
+                "reported as a number (use --require-quadrupole on a run long/large enough to resolve it)", **num)
 
 
 def check_theory(rep, theory_path, kmax=None):
@@ -94,19 +112,33 @@ def check_theory(rep, theory_path, kmax=None):
     nfin = int(np.isfinite(E1[nz]).sum())
     rep.add("theory E1 finite", nfin == nz.sum(), f"{nfin} of {int(nz.sum())} wave vectors k != 0 finite "
             f"(E1 in [{np.nanmin(E1[nz]):.3g}, {np.nanmax(E1[nz]):.3g}])", finite=nfin, total=int(nz.sum()))
-    sh = an.map_shells(t.kx, t.ky, E1)
-    k = np.array(sh["k"])
-    A = np.array(sh["anisotropy"])
-    use = k <= kmax + 1e-12 if kmax else np.ones_like(k, dtype=bool)
-    npos = int((A[use] > 0).sum())
-    neg = k[use & ~(A > 0)]
-    where = f"; not positive from k d_m = {neg.min():.3g} (shell {int(np.argmax(use & ~(A > 0))) + 1})" if neg.size else ""
-    rep.add("theory E1 quadrupole", npos == int(use.sum()) and use.any(),
-            f"least-squares cos 4 theta anisotropy of E1 > 0 on {npos} of {int(use.sum())} full shells"
-            + (f" with k d_m <= {kmax:g}" if kmax else "") + f" (first shell {A[0]:+.3f}, min {np.nanmin(A[use]):+.3f}, "
-            f"max {np.nanmax(A[use]):+.3f}; E1-weighted index {sh['index']:+.3f}){where}",
-            positive=npos, shells=int(use.sum()), A_first=float(A[0]), A_min=float(np.nanmin(A[use])),
-            A_index=sh["index"], k_first_nonpositive=float(neg.min()) if neg.size else None)
+    val = an.theory_validity(t.validity, kmax)
+    if not val["usable"]:
+        rep.skip("theory E1 quadrupole", f"requirement not applied: {val['reason']}; a first-order E_1 there "
+                 "proves nothing about the quadrupole (issue 12)", validity=t.validity, reason=val["reason"])
+    else:
+        r = stage.anisotropy_of_map(theory_path, "/spectra/E1", "/spectra/kx", "/spectra/ky")
+        k, A, se = r["shells"]["k"], r["shells"]["A"], r["shells"]["A_se"]
+        use = an.shells_below(k, val["k_limit"])
+        nuse = int(use.sum())
+        if not r["converged"]:
+            rep.add("theory E1 quadrupole", False, f"sheardem anisotropy of {theory_path}:/spectra/E1 did not "
+                    "converge", validity=t.validity)
+        elif nuse == 0:
+            rep.skip("theory E1 quadrupole", f"requirement not applied: no shell of the theory grid below "
+                     f"k = {val['k_limit']:.4g} (first shell k d_m = {k.min() if k.size else float('nan'):.4g}); "
+                     f"{val['reason']}", validity=t.validity, k_limit=val["k_limit"])
+        else:
+            pos = A[use] > 0
+            bad = k[use][~pos]
+            rep.add("theory E1 quadrupole", bool(pos.all()),
+                    f"stage cos 4 theta amplitude of E1 (sheardem anisotropy) > 0 on {int(pos.sum())} of {nuse} "
+                    f"shells with k d_m < {val['k_limit']:.4g} ({val['reason']}; A from {np.nanmin(A[use]):+.3f} "
+                    f"to {np.nanmax(A[use]):+.3f}, first {A[use][0]:+.3f} ± {se[use][0]:.2g})"
+                    + (f"; not positive at k d_m = {', '.join(f'{x:.3g}' for x in bad[:5])}" if bad.size else ""),
+                    validity=t.validity, k_limit=val["k_limit"], positive=int(pos.sum()), shells=nuse,
+                    k=k[use], A=A[use], A_se=se[use], index_j3=r["index_j3"],
+                    k_first_nonpositive=float(bad.min()) if bad.size else None)
     tau = t.tau
     ok = bool(np.all(np.isfinite(tau)) and np.all(tau > 0))
     rep.add("theory tau", ok, f"{int((np.isfinite(tau) & (tau > 0)).sum())} of {tau.size} relaxation times finite and "
@@ -129,7 +161,10 @@ def run_check(rundir, theory=None, spectrum=None, slope_tol=0.05, r2_min=0.95, n
         spec_path = os.path.join(rundir, name)
     if min_strain is None and os.path.exists(spec_path):
         # by default the profile is checked on the snapshots inside the spectrum's strain window
-        smin = h5io.Spectrum(spec_path).strain_min
+        try:
+            smin = h5io.Spectrum(spec_path).strain_min
+        except h5io.InputError:
+            smin = None  # reported by the anisotropy check below
         min_strain = smin if smin is not None and smin >= 0 else 0.0
     try:
         check_profile(rep, rundir, slope_tol, r2_min, nbins, min_strain)
@@ -145,7 +180,8 @@ def run_check(rundir, theory=None, spectrum=None, slope_tol=0.05, r2_min=0.95, n
         except h5io.InputError as e:
             rep.add("theory", False, str(e))
     nfail = sum(not i["ok"] for i in rep.items)
-    print(f"check {rundir}: {len(rep.items) - nfail} passed, {nfail} failed", flush=True)
+    nskip = sum(bool(i.get("skipped")) for i in rep.items)
+    print(f"check {rundir}: {len(rep.items) - nfail - nskip} passed, {nfail} failed, {nskip} skipped", flush=True)
     if json_out:
         with open(json_out, "w") as fh:
             json.dump(clean({"rundir": os.path.abspath(rundir), "ok": rep.ok, "checks": rep.items,

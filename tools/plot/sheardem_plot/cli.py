@@ -33,10 +33,9 @@ def build_parser():
     p.add_argument("--a-min", type=float, default=0.05)
     common(p, "fig2.png")
 
-    p = sub.add_parser("fig3", help="MD E(k) beside theory E_1, E_2 - 1, E_3 - 1/2 and their agreement over angle")
+    p = sub.add_parser("fig3", help="MD E(k) beside theory E_1, E_2 - 1, E_3 - 1/2; per-shell cos 4 theta amplitude of both (the stage estimator) and their ratio")
     p.add_argument("spectrum", metavar="SPECTRUM.h5")
     p.add_argument("theory", metavar="THEORY.h5")
-    p.add_argument("--angle-bins", type=int, default=8, help="angle bins over [0, pi) (default 8: 22.5 deg)")
     common(p, "fig3.png")
 
     p = sub.add_parser("fig5", help="velocity profile u_x(y) against gammadot y")
@@ -49,11 +48,13 @@ def build_parser():
     p.add_argument("theory", metavar="THEORY.h5")
     common(p, "fig6.png")
 
-    p = sub.add_parser("spectrum", help="isotropic E(k), shell anisotropy and the anisotropy verdict")
+    p = sub.add_parser("spectrum", help="isotropic E(k), the stage's shell anisotropy and the anisotropy verdict")
     p.add_argument("inputs", nargs="+", metavar="SPECTRUM.h5|RUNDIR")
     p.add_argument("--n-sigma", type=float, default=3.0, help="A/se needed for 'present' (default 3)")
     p.add_argument("--a-min", type=float, default=0.05,
                    help="'absent' when |A| + 2 se < A_MIN (default 0.05)")
+    p.add_argument("--require-quadrupole", action="store_true",
+                   help="exit 1 unless every file's verdict is 'present' (the index j >= 3 at n-sigma)")
     common(p, "spectrum.png")
 
     p = sub.add_parser("check", help="CI check of the figure data of a run (exit 1 if a check fails)")
@@ -68,9 +69,10 @@ def build_parser():
     p.add_argument("--n-sigma", type=float, default=3.0)
     p.add_argument("--a-min", type=float, default=0.05)
     p.add_argument("--require-quadrupole", action="store_true",
-                   help="fail unless A > 0 is resolved at n-sigma")
+                   help="fail unless the stage's index (shells j >= 3) is 'present': A > 0 at n-sigma")
     p.add_argument("--theory-k-max", type=float,
-                   help="require the E_1 quadrupole only on shells with k d_m <= this (default: all full shells)")
+                   help="require the E_1 quadrupole only on shells with k d_m <= this as well as below "
+                        "/validity@k_exceptional (default: k_exceptional alone)")
     p.add_argument("--json", help="write the checks and their numbers here")
     return ap
 
@@ -84,13 +86,13 @@ def main(argv=None):
         elif a.cmd == "fig2":
             v, rc = figures.fig2(a.inputs, a.out, a.n_sigma, a.a_min, a.k_max)
         elif a.cmd == "fig3":
-            v, rc = figures.fig3(a.spectrum, a.theory, a.out, a.angle_bins)
+            v, rc = figures.fig3(a.spectrum, a.theory, a.out)
         elif a.cmd == "fig5":
             v, rc = figures.fig5(a.inputs, a.out, a.strains, a.bins)
         elif a.cmd == "fig6":
             v, rc = figures.fig6(a.theory, a.out)
         elif a.cmd == "spectrum":
-            v, rc = figures.spectrum_fig(a.inputs, a.out, a.n_sigma, a.a_min)
+            v, rc = figures.spectrum_fig(a.inputs, a.out, a.n_sigma, a.a_min, a.require_quadrupole)
         elif a.cmd == "check":
             return checks.run_check(a.rundir, a.theory, a.spectrum, a.slope_tol, a.r2_min, a.bins,
                                     a.min_strain, a.n_sigma, a.a_min, a.require_quadrupole, a.json,

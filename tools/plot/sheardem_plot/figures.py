@@ -7,7 +7,7 @@ from matplotlib import colors, patches
 from matplotlib.gridspec import GridSpec
 
 from . import analysis as an
-from . import h5io
+from . import h5io, stage
 from .common import KD, KXD, KYD, out_paths, plt, pm, save, sci_tex
 
 GAMMADOT = r"\dot\gamma t_\mathrm{m}"
@@ -38,6 +38,26 @@ def coarse_grain(pos, du, L, G):
     c = (np.arange(G) + 0.5) * L / G
     X, Y = np.meshgrid(c, c, indexing="ij")
     return np.column_stack([X.ravel()[ok], Y.ravel()[ok]]), np.column_stack([ux[ok], uy[ok]])
+
+
+def _run_spectrum_numbers(rundir, _cache={}):
+    """The stage's anisotropy of the run's spectrum.h5 beside a snapshot (for the JSON), or why
+    there is none."""
+    if rundir not in _cache:
+        p = os.path.join(rundir, "spectrum.h5")
+        if not os.path.exists(p):
+            _cache[rundir] = {"file": None, "note": "no spectrum.h5 in the run directory"}
+        else:
+            try:
+                sp = h5io.Spectrum(p)
+                d = sp.anisotropy_summary()
+                d.pop("shells")
+                d["file"] = p
+                d["verdict"] = an.spectrum_verdict(sp)
+                _cache[rundir] = d
+            except h5io.InputError as e:
+                _cache[rundir] = {"file": p, "note": str(e)}
+    return _cache[rundir]
 
 
 def fig1(inputs, out=None, strains=None, max_arrows=8192, title=None):
@@ -86,7 +106,8 @@ def fig1(inputs, out=None, strains=None, max_arrows=8192, title=None):
         panels.append({"file": os.path.abspath(s.path), "n_particles": s.n, "strain": s.strain,
                        "box_length": L, "phi0": s.phi, "rate": s.rate, "arrows": len(mag),
                        "drawn": mode, "max_abs_du": umax,
-                       "rms_du": float(np.sqrt((s.velocity ** 2).sum(1).mean()))})
+                       "rms_du": float(np.sqrt((s.velocity ** 2).sum(1).mean())),
+                       "run_spectrum": _run_spectrum_numbers(os.path.dirname(os.path.abspath(s.path)))})
     for j in range(n, nrow * ncol):
         axes[j // ncol][j % ncol].set_visible(False)
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes.ravel().tolist(), fraction=0.025 / ncol ** 0.3,
@@ -182,19 +203,21 @@ def fig2(inputs, out=None, nsig=3.0, a_min=0.05, kmax=None):
             ax.set_xlabel(KXD)
         if c == 0:
             ax.set_ylabel(KYD)
-        v = an.anisotropy_verdict(s.A, s.A_se, nsig, a_min)
+        v = an.spectrum_verdict(s, nsig, a_min)
         li = letters[r * ncol + c]
         ax.set_title(f"({li}) " + _deck_label(s.phi, s.rate) + "\n" + f"A = {pm(s.A, s.A_se)}"
                      + (f"  ({v['z']:.1f}σ)" if np.isfinite(v["z"]) else ""), fontsize=9)
+        num = s.anisotropy_summary()
+        num.pop("shells")
         panels.append({"panel": li, "file": os.path.abspath(s.path), "phi0": s.phi, "rate": s.rate,
                        "label_source": s.label_source, "n_particles": s.n_particles,
-                       "box_length": s.box_length, "n_samples": s.n_samples,
-                       "anisotropy_index": s.A, "anisotropy_index_se": s.A_se, "verdict": v})
+                       "box_length": s.box_length, **num, "error_note": s.error_note(), "verdict": v})
     cax = fig.add_subplot(gs[:, ncol])
     fig.colorbar(im, cax=cax, label=r"$\log_{10} E(\mathbf{k})$  [$m\,d_\mathrm{m}^4/t_\mathrm{m}^2$]")
     png, _ = out_paths(out, inputs[0], "fig2.png")
-    desc = "; ".join(f"({p['panel']}) phi0 = {p['phi0']}, gammadot t_m = {p['rate']}: A = "
-                     f"{pm(p['anisotropy_index'], p['anisotropy_index_se'])}, {p['verdict']['text']}"
+    desc = "; ".join(f"({p['panel']}) phi0 = {p['phi0']}, gammadot t_m = {p['rate']}: A(j >= 3) = "
+                     f"{pm(p['anisotropy_index'], p['anisotropy_index_se'])} (systematic {p['systematic']:.2g}; "
+                     f"{p['error_note']}), {p['verdict']['text']}"
                      for p in panels)
     verdict = (f"log10 E(k) of {len(panels)} spectrum file(s) on one colour scale "
                f"[{vmin:.2f}, {vmax:.2f}]: {desc}. Wrote {png}.")
@@ -206,7 +229,9 @@ def fig2(inputs, out=None, nsig=3.0, a_min=0.05, kmax=None):
 # =============================================================================================
 # the spectrum subcommand: isotropic E(k), shell anisotropy, verdict
 
-def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05):
+def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
+    """(a) the isotropic E(k), (b) the stage's per-shell A_j and index; the verdict. With require:
+    exit status 1 unless every file's verdict is 'present'."""
     specs = [h5io.label_spectrum(h5io.Spectrum(os.path.join(p, "spectrum.h5") if os.path.isdir(p) else p))
              for p in inputs]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.0))
@@ -219,33 +244,29 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05):
         ok = s.shell_E > 0
         ax1.errorbar(s.shell_k[ok], s.shell_E[ok], yerr=s.shell_E_se[ok], fmt="o", ms=3, color=col,
                      capsize=2, lw=0.8, label=lab)
-        mapA = an.map_shells(s.kx, s.ky, s.E, s.E_se)
-        ax2.errorbar(s.shell_k, s.shell_A, yerr=s.shell_A_se, fmt="o", ms=3, color=col, capsize=2, lw=0.8,
-                     label=f"file (stage): A = {pm(s.A, s.A_se)} over all shells")
-        ax2.plot(mapA["k"], mapA["ratio_bias"], "--", color="0.6", lw=0.8,
-                 label="stage estimator for an isotropic E (lattice bias)" if i == 0 else None)
-        ax2.errorbar(mapA["k"], mapA["anisotropy"], yerr=mapA["anisotropy_se"], fmt="s", ms=3, mfc="none",
-                     color=col, capsize=2, lw=0.6, alpha=0.8,
-                     label=f"least squares on the map: A = {pm(mapA['index'], mapA['index_se'])}")
-        ax2.axhspan(s.A - s.A_se, s.A + s.A_se, color=col, alpha=0.15, lw=0)
-        v = an.anisotropy_verdict(s.A, s.A_se, nsig, a_min)
-        sig = np.abs(np.array(mapA["anisotropy"])) > 2 * np.array(mapA["anisotropy_se"])
-        posi = np.array(mapA["anisotropy"]) > 0
+        a = s.aniso
+        ax2.errorbar(a["k"], a["A"], yerr=a["A_se"], fmt="o", ms=3, color=col, capsize=2, lw=0.8,
+                     label=f"stage fit per shell; index (j >= 3) A = {pm(s.A, s.A_se)}")
+        ax2.plot(s.shell_k, s.shell_A_legacy, "x", color=col, ms=3, alpha=0.45,
+                 label="legacy ratio 2<E cos4θ>/<E> (biased)" if i == 0 else None)
+        k3 = a["k"][a["shell"] >= 3]
+        if k3.size:
+            ax2.fill_between([k3.min(), k3.max()], s.A - s.A_se, s.A + s.A_se, color=col, alpha=0.15, lw=0)
+        v = an.spectrum_verdict(s, nsig, a_min)
+        z_sh = np.asarray(a["A"]) / np.asarray(a["A_se"])
+        sig = np.isfinite(z_sh) & (np.abs(z_sh) > 2)
+        summ = s.anisotropy_summary()
         out_specs.append({"file": os.path.abspath(s.path), "phi0": s.phi, "rate": s.rate,
                           "label_source": s.label_source, "n_particles": s.n_particles,
-                          "n_samples": s.n_samples, "strain_window": [s.strain_min, s.strain_max],
-                          "anisotropy_index": s.A, "anisotropy_index_se": s.A_se,
+                          "strain_window": [s.strain_min, s.strain_max], **summ,
+                          "error_note": s.error_note(),
                           "z": v["z"], "verdict": v["verdict"], "verdict_text": v["text"],
-                          "stage_index_from_mean_map": mapA["ratio_index"],
-                          "stage_index_lattice_bias": mapA["ratio_index_bias"],
-                          "ls_anisotropy_index": mapA["index"], "ls_anisotropy_index_se": mapA["index_se"],
-                          "shells": {"k": s.shell_k, "E": s.shell_E, "E_se": s.shell_E_se,
-                                     "anisotropy": s.shell_A, "anisotropy_se": s.shell_A_se},
-                          "ls_shells": {"k": mapA["k"], "anisotropy": mapA["anisotropy"],
-                                        "anisotropy_se": mapA["anisotropy_se"], "lattice_bias": mapA["ratio_bias"]},
+                          "isotropic_shells": {"k": s.shell_k, "E": s.shell_E, "E_se": s.shell_E_se},
+                          "legacy_shells_biased": {"k": s.shell_k, "anisotropy": s.shell_A_legacy,
+                                                   "anisotropy_se": s.shell_A_legacy_se},
                           "shells_significant_2se": int(sig.sum()),
-                          "shells_significant_positive": int((sig & posi).sum()),
-                          "shells_total": len(mapA["k"])})
+                          "shells_significant_positive": int((sig & (z_sh > 0)).sum()),
+                          "shells_total": int(len(a["A"]))})
     ax1.set_xscale("log")
     ax1.set_yscale("log")
     ax1.set_xlabel(KD)
@@ -255,55 +276,98 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05):
     ax2.axhline(0, color="k", lw=0.6)
     ax2.set_xscale("log")
     ax2.set_xlabel(KD)
-    ax2.set_ylabel(r"shell anisotropy $A(k)$")
-    ax2.set_title(r"(b) $E(\theta) \approx \langle E\rangle(1 + A\cos 4\theta)$; $A > 0$: quadrupole")
-    ax2.legend(loc="best")
+    ax2.set_ylabel(r"shell anisotropy $A_j$")
+    ax2.set_title(r"(b) $\ln E = s(\ln|n|) + \ln(1 + A_j\cos 4\theta)$; $A > 0$: quadrupole", fontsize=9)
+    ax2.legend(loc="best", fontsize=7)
     for a_ in (ax1, ax2):
         a_.xaxis.set_major_formatter(plt.FuncFormatter(lambda v, _: f"{v:g}"))
         a_.xaxis.set_minor_formatter(plt.FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}".lstrip("0.")[:1] in ("2", "5") else ""))
     png, _ = out_paths(out, inputs[0], "spectrum.png")
     verdict = " ".join(
-        f"{o['file']}: anisotropy index of the spectrum stage A = "
-        f"{pm(o['anisotropy_index'], o['anisotropy_index_se'])} ({o['n_samples']} samples), A/se = {o['z']:.2f} "
-        f"-> {o['verdict_text']}. Its lattice bias (the same estimator on an isotropic E with these shell "
-        f"means) is {o['stage_index_lattice_bias']:+.3f}; the least-squares fit E = E0 (1 + A cos 4 theta) "
-        f"per shell, which has none, gives A = {pm(o['ls_anisotropy_index'], o['ls_anisotropy_index_se'])} "
-        f"(1/se^2-weighted over shells); {o['shells_significant_2se']} of {o['shells_total']} shells beyond "
-        f"2 se, {o['shells_significant_positive']} of them positive. The se are over correlated samples: "
-        f"lower bounds."
+        f"{o['file']}: the spectrum stage's anisotropy index over shells j >= 3 A = "
+        f"{pm(o['anisotropy_index'], o['anisotropy_index_se'])} (knot-spacing systematic {o['systematic']:.2g}; "
+        f"{o['error_note']}), A/sigma = {o['z']:.2f} -> {o['verdict_text']}. Over j >= 1: "
+        f"{pm(o['index_j1'], o['index_j1_se'])}; model-free cross-check (shells >= 5): "
+        f"{pm(o['cross_check_index'], o['cross_check_index_se'])}; {o['shells_significant_2se']} of "
+        f"{o['shells_total']} shells beyond 2 se, {o['shells_significant_positive']} of them positive. "
+        f"Legacy ratio (lattice-biased, not a verdict): {pm(o['legacy_index_biased'], o['legacy_index_biased_se'])}."
         for o in out_specs) + f" Wrote {png}."
     save(fig, png, {"figure": "spectrum", "n_sigma": nsig, "a_min": a_min, "spectra": out_specs}, verdict)
-    return verdict, 0
+    rc = 0
+    if require:
+        bad = [o for o in out_specs if o["verdict"] != "present"]
+        for o in bad:
+            verdict += (f" REJECTED (--require-quadrupole): {o['file']}: A = {pm(o['anisotropy_index'], o['anisotropy_index_se'])}"
+                        f", verdict {o['verdict']}.")
+        rc = 1 if bad else 0
+    return verdict, rc
 
 
 # =============================================================================================
 # Fig. 3: MD E(k) beside theory E_1, E_2 - 1, E_3 - 1/2; agreement over angle
 
-def fig3(spec_path, theory_path, out=None, nbins=8, max_shell_panels=4):
+def _theory_anisotropies(t, theory_path):
+    """The stage's per-shell A of each theory construction in the file (sheardem anisotropy)."""
+    out = {"paper E1": stage.anisotropy_of_map(theory_path, "/spectra/E1", "/spectra/kx", "/spectra/ky")}
+    if t.exact_E:
+        out["exact E1"] = stage.anisotropy_of_array(t.kx, t.ky, t.exact_E1)
+    if t.fluctuation_E:
+        out["fluctuation E"] = stage.anisotropy_of_map(theory_path, "/fluctuation/E", "/spectra/kx", "/spectra/ky")
+    return out
+
+
+def compare_shells(md_k, md_A, md_se, th_k, th_A, k_max, valid_limit=None, md_shell=None):
+    """MD shells (the stage's A_j +- se) against a theory construction's shells (interpolated
+    linearly in k, inside the theory's shell range and k <= k_max): per shell the ratio
+    A_MD / A_th with its se (MD errors only), the sign agreement and whether the theory is valid
+    there (k < valid_limit); and over the valid shells the least-squares scale factor
+    R = sum(A_th A_MD / se^2) / sum(A_th^2 / se^2), se_R = sum(A_th^2 / se^2)^-1/2."""
+    th_k = np.asarray(th_k, float)
+    th_A = np.asarray(th_A, float)
+    okt = np.isfinite(th_A)
+    rows = []
+    for i, (k, A, se) in enumerate(zip(md_k, md_A, md_se)):
+        if not (np.isfinite(A) and np.isfinite(se) and se > 0) or not okt.any():
+            continue
+        if k < th_k[okt].min() - 1e-12 or k > min(th_k[okt].max(), k_max) + 1e-12:
+            continue
+        At = float(np.interp(k, th_k[okt], th_A[okt]))
+        valid = valid_limit is not None and k < valid_limit
+        rows.append({"shell": int(md_shell[i]) if md_shell is not None else i + 1, "k": float(k),
+                     "md_A": float(A), "md_A_se": float(se), "theory_A": At,
+                     "ratio": A / At if At else float("nan"), "ratio_se": se / abs(At) if At else float("nan"),
+                     "md_resolved_2se": bool(abs(A) > 2 * se),
+                     "sign_agrees": bool(np.sign(A) == np.sign(At)), "theory_valid": bool(valid)})
+    use = [r for r in rows if r["theory_valid"] and r["theory_A"] != 0]
+    if use:
+        w = np.array([r["theory_A"] ** 2 / r["md_A_se"] ** 2 for r in use])
+        R = float(sum(r["theory_A"] * r["md_A"] / r["md_A_se"] ** 2 for r in use) / w.sum())
+        R_se = float(1.0 / math.sqrt(w.sum()))
+    else:
+        R, R_se = float("nan"), float("nan")
+    return rows, {"n_valid_shells": len(use), "ratio": R, "ratio_se": R_se,
+                  "sign_agrees_valid": int(sum(r["sign_agrees"] for r in use))}
+
+
+def fig3(spec_path, theory_path, out=None):
     s = h5io.label_spectrum(h5io.Spectrum(spec_path))
     t = h5io.Theory(theory_path)
     km_md = float(min(-s.kx.min(), s.kx.max()))
     km_th = float(min(-t.kx.min(), t.kx.max()))
     km = min(km_md, km_th)
-    dk_md = an.grid_step(s.kx)
-    # shells of the MD grid where the quadrupole is significant (least-squares shell anisotropy of
-    # the map, unbiased on the lattice; docs/plots.md) and the theory covers the whole circle
-    msh = an.map_shells(s.kx, s.ky, s.E, s.E_se)
-    shells = []
-    for k, A, se in zip(msh["k"], msh["anisotropy"], msh["anisotropy_se"]):
-        if not (np.isfinite(A) and np.isfinite(se) and se > 0 and abs(A) > 2 * se and k + dk_md / 2 <= km_th):
-            continue
-        lo, hi = k - dk_md / 2, k + dk_md / 2
-        pmd = an.angular_profile(s.kx, s.ky, s.E, lo, hi, nbins, s.E_se)
-        pth = an.angular_profile(t.kx, t.ky, t.E[1], lo, hi, nbins)
-        cmp_ = an.compare_profiles(pmd, pth)
-        shells.append({"k": float(k), "k_range": [lo, hi], "md_anisotropy": float(A), "md_anisotropy_se": float(se),
-                       "md": pmd, "theory_E1": pth, **cmp_,
-                       "sign_agrees": bool(np.sign(pmd["anisotropy"]) == np.sign(pth["anisotropy"]))})
-    n_sh = min(len(shells), max_shell_panels)
-    fig = plt.figure(figsize=(15, 7.6 if n_sh else 4.0))
-    gs = GridSpec(2 if n_sh else 1, 4, figure=fig, height_ratios=[1.15, 1] if n_sh else [1],
-                  hspace=0.45, wspace=0.45)
+    val = an.theory_validity(t.validity)
+    th = _theory_anisotropies(t, theory_path)
+    a = s.aniso
+    comps = {}
+    for name, r in th.items():
+        valid = val["k_limit"] if (val["usable"] and name == "paper E1") else (km_th if name != "paper E1" else None)
+        rows, summ = compare_shells(a["k"], a["A"], a["A_se"], r["shells"]["k"], r["shells"]["A"], km_th,
+                                    valid, a["shell"])
+        comps[name] = {"shells": rows, "summary": summ, "theory_index_j3": r["index_j3"],
+                       "theory_converged": r["converged"],
+                       "validity": val["reason"] if name == "paper E1" else "consistent construction (issue 12)"}
+    fig = plt.figure(figsize=(15, 7.6))
+    gs = GridSpec(2, 4, figure=fig, height_ratios=[1.15, 1], hspace=0.45, wspace=0.45)
     # (a) MD log10 E: the bins themselves (pcolormesh) with contour lines over them
     ax = fig.add_subplot(gs[0, 0])
     K = np.hypot(*np.meshgrid(s.kx, s.ky, indexing="ij"))
@@ -354,59 +418,79 @@ def fig3(spec_path, theory_path, out=None, nbins=8, max_shell_panels=4):
         ax_.set_aspect("equal")
         ax_.set_xlabel(KXD)
     ax.set_ylabel(KYD)
-    # bottom row: angular profiles on the most significant shells
-    best = sorted(shells, key=lambda d: -abs(d["md_anisotropy"]) / d["md_anisotropy_se"])[:n_sh]
-    best.sort(key=lambda d: d["k"])
-    for i, d in enumerate(best):
-        ax3 = fig.add_subplot(gs[1, i])
-        thd = np.degrees(d["md"]["theta"])
-        ax3.errorbar(thd, d["md"]["profile"], yerr=d["md"]["profile_se"], fmt="o", color="C0", ms=4,
-                     capsize=2, label=r"MD $E(\theta)/\langle E\rangle$")
-        tp = np.array(d["theory_E1"]["profile"], float)
-        okp = np.isfinite(tp)
-        ax3.plot(thd[okp], tp[okp], "s-", color="C3", ms=3, lw=1,
-                 label=r"theory $E_1(\theta)/\langle E_1\rangle$")
-        ax3.axhline(1, color="k", lw=0.5)
-        ax3.set_xticks([0, 45, 90, 135])
-        ax3.set_xlabel(r"$\theta$ [deg]  ($0, 90$: axes; $45, 135$: diagonals)", fontsize=8)
-        if i == 0:
-            ax3.set_ylabel("normalised spectrum on the shell")
-        ax3.set_title(f"({'efgh'[i]}) " + rf"$k d_\mathrm{{m}} = {d['k']:.3f}$" + "\n"
-                      + rf"$A_\mathrm{{MD}}/A_{{E_1}} = {d['harmonic_ratio']:.2f}$, $r = {d['correlation']:.2f}$, "
-                      + rf"$\chi^2/n = {d['chi2_per_bin']:.1f}$", fontsize=9)
-        if i == 0:
-            ax3.legend(loc="best", fontsize=7)
-    if not n_sh:
-        fig.text(0.5, -0.02, "no MD shell with |A| > 2 se inside the theory's k range: no angular comparison",
-                 ha="center")
+    # (e) the stage's per-shell A_j of the MD and of each theory construction; (f) their ratio
+    ax3 = fig.add_subplot(gs[1, 0:2])
+    ax3.errorbar(a["k"], a["A"], yerr=a["A_se"], fmt="o", ms=4, color="C0", capsize=2,
+                 label=rf"MD $A_j$ (index $j \geq 3$: {pm(s.A, s.A_se)})")
+    styles = {"paper E1": ("C3", "s-"), "exact E1": ("C2", "^-"), "fluctuation E": ("C4", "d-")}
+    for name, r in th.items():
+        c, fmt = styles[name]
+        ok = np.isfinite(r["shells"]["A"])
+        ax3.plot(r["shells"]["k"][ok], r["shells"]["A"][ok], fmt, color=c, ms=3, lw=1, label=f"theory {name}")
+    if t.validity and t.validity.get("k_exceptional"):
+        ax3.axvline(t.validity["k_exceptional"], color="k", ls=":", lw=0.8)
+        ax3.text(t.validity["k_exceptional"], 1.01, r"$k^*$", transform=ax3.get_xaxis_transform(), ha="center", fontsize=8)
+    ax3.axhline(0, color="k", lw=0.5)
+    ax3.set_xscale("log")
+    ax3.set_xlim(right=km)
+    ax3.set_xlabel(KD)
+    ax3.set_ylabel(r"shell anisotropy $A_j$ (sheardem spectrum stage)")
+    ax3.set_title(r"(e) $\cos 4\theta$ amplitude per shell: MD and theory, one estimator", fontsize=9)
+    ax3.legend(loc="best", fontsize=7)
+    ax4 = fig.add_subplot(gs[1, 2:4])
+    for name, cmp_ in comps.items():
+        c, fmt = styles[name]
+        rows = cmp_["shells"]
+        if not rows:
+            continue
+        kk = np.array([r["k"] for r in rows])
+        rr = np.array([r["ratio"] for r in rows])
+        ee = np.array([r["ratio_se"] for r in rows])
+        vv = np.array([r["theory_valid"] for r in rows])
+        if vv.any():
+            ax4.errorbar(kk[vv], rr[vv], yerr=ee[vv], fmt=fmt[0], ms=4, color=c, capsize=2,
+                         label=f"MD / {name}: R = {pm(cmp_['summary']['ratio'], cmp_['summary']['ratio_se'])}")
+        if (~vv).any():
+            ax4.plot(kk[~vv], rr[~vv], fmt[0], ms=4, mfc="none", color=c, alpha=0.5,
+                     label=f"MD / {name}, theory not valid there" )
+    ax4.axhline(1, color="k", lw=0.5)
+    ax4.axhline(0, color="k", lw=0.5, ls=":")
+    ax4.set_xscale("log")
+    ax4.set_yscale("symlog", linthresh=1.0)
+    ax4.set_xlabel(KD)
+    ax4.set_ylabel(r"$A_j^\mathrm{MD} / A_j^\mathrm{theory}$")
+    ax4.set_title("(f) ratio per shell (MD errors only); R: least-squares scale over the valid shells", fontsize=9)
+    if ax4.get_legend_handles_labels()[0]:
+        ax4.legend(loc="best", fontsize=7)
     png, _ = out_paths(out, spec_path, "fig3.png")
-    if shells:
-        ratios = np.array([d["harmonic_ratio"] for d in shells])
-        corr = np.array([d["correlation"] for d in shells])
-        agree = sum(d["sign_agrees"] for d in shells)
-        summ = {"n_shells": len(shells), "sign_agrees": int(agree),
-                "median_harmonic_ratio": float(np.nanmedian(ratios)),
-                "median_correlation": float(np.nanmedian(corr)),
-                "median_chi2_per_bin": float(np.nanmedian([d["chi2_per_bin"] for d in shells]))}
-        verdict = (f"Fig. 3: {len(shells)} MD shell(s) with |A| > 2 se inside k d_m <= {km_th:.3g} "
-                   f"(of {len(s.shell_k)}); the sign of the cos 4 theta harmonic of theory E_1 agrees on "
-                   f"{agree} of them; A_MD/A_E1 median {summ['median_harmonic_ratio']:.3g}, angular "
-                   f"correlation median {summ['median_correlation']:.2f}, chi^2 per angle bin median "
-                   f"{summ['median_chi2_per_bin']:.3g} (MD errors only; the samples' se is a lower "
-                   f"bound, so chi^2 is an upper bound). MD index A = {pm(s.A, s.A_se)}; theory E_1 index "
-                   f"{an.map_shells(t.kx, t.ky, t.E[1])['index']:.3g}. Wrote {png}.")
-    else:
-        summ = {"n_shells": 0}
-        verdict = (f"Fig. 3: no MD shell with |A| > 2 se inside the theory's range k d_m <= {km_th:.3g}: "
-                   f"no angular comparison possible (MD index A = {pm(s.A, s.A_se)}). Wrote {png}.")
-    th_shells = an.map_shells(t.kx, t.ky, t.E[1])
+    paper = comps["paper E1"]
+    rows = paper["shells"]
+    resolved = [r for r in rows if r["md_resolved_2se"]]
+    summ = {"n_shells": len(rows), "n_md_resolved_2se": len(resolved),
+            "sign_agrees_resolved": int(sum(r["sign_agrees"] for r in resolved)),
+            "theory_usable": val["usable"], "theory_validity": val["reason"], **paper["summary"]}
+    parts = [f"Fig. 3: MD index A(j >= 3) = {pm(s.A, s.A_se)} (systematic {s.systematic:.2g}; {s.error_note()}); "
+             f"{len(rows)} MD shells inside the theory's k d_m <= {km_th:.3g}, {len(resolved)} resolved at 2 se; "
+             f"the sign of paper E_1's cos 4 theta amplitude (same stage estimator) agrees on "
+             f"{summ['sign_agrees_resolved']} of the resolved ones."]
+    for name, cmp_ in comps.items():
+        sm = cmp_["summary"]
+        if sm["n_valid_shells"]:
+            parts.append(f"MD / {name}: R = {pm(sm['ratio'], sm['ratio_se'])} over {sm['n_valid_shells']} shells "
+                         f"where it is valid (MD errors only), signs agree on {sm['sign_agrees_valid']}.")
+        else:
+            parts.append(f"MD / {name}: no agreement number ({cmp_['validity']}).")
+    verdict = " ".join(parts) + f" Wrote {png}."
     save(fig, png, {"figure": "fig3", "spectrum": os.path.abspath(spec_path),
                     "theory": os.path.abspath(theory_path), "k_range": km, "md_k_max": km_md,
                     "theory_k_max": km_th, "md_box_length": s.box_length, "theory_box_length": t.box_length,
-                    "angle_bins": nbins, "md_anisotropy_index": s.A, "md_anisotropy_index_se": s.A_se,
-                    "theory_E1_shells": {"k": th_shells["k"], "anisotropy": th_shells["anisotropy"]},
-                    "theory_E1_anisotropy_index": th_shells["index"], "theory_maps": th_stats,
-                    "shells": shells, "summary": summ}, verdict)
+                    "md": {k: v for k, v in s.anisotropy_summary().items()},
+                    "md_anisotropy_index": s.A, "md_anisotropy_index_se": s.A_se,
+                    "theory_validity_attributes": t.validity, "theory_maps": th_stats,
+                    "theory_anisotropy": {n: {"k": r["shells"]["k"], "A": r["shells"]["A"], "A_se": r["shells"]["A_se"],
+                                              "index_j3": r["index_j3"], "converged": r["converged"]}
+                                          for n, r in th.items()},
+                    "comparisons": comps, "shells": rows, "summary": summ}, verdict)
     return verdict, 0
 
 

@@ -1,7 +1,8 @@
 """Readers for sheardem's documented HDF5 files (and nothing else).
 
 Snapshot: docs/output-format.md (format "sheardem-snapshot", version 1).
-Spectrum: docs/spectrum.md (format "sheardem-spectrum", version 1).
+Spectrum: docs/spectrum.md (format "sheardem-spectrum", version 2: the stage's unbiased anisotropy;
+          version 1 files are refused, their anisotropy is the biased ratio).
 Theory:   docs/theory.md (root attribute stage = "theory"; no format attribute yet).
 Sweep:    docs/plots.md (format "sheardem-sweep": parameters, point_dirs, /points/values).
 """
@@ -14,7 +15,7 @@ import tomllib
 import h5py
 import numpy as np
 
-KNOWN_VERSIONS = {"sheardem-snapshot": 1, "sheardem-spectrum": 1, "sheardem-timeseries": 1,
+KNOWN_VERSIONS = {"sheardem-snapshot": 1, "sheardem-spectrum": 2, "sheardem-timeseries": 1,
                   "sheardem-sweep": 1}
 
 
@@ -45,6 +46,7 @@ def check_format(f, path, want):
     if ver > KNOWN_VERSIONS.get(want, 1):
         raise InputError(f"{path}: format_version {ver} of {want} is newer than this reader "
                          f"knows ({KNOWN_VERSIONS.get(want, 1)})")
+    return ver
 
 
 def parse_deck(text):
@@ -127,11 +129,24 @@ def load_snapshots(args, strains=None, last_only=False):
 # ---------------------------------------------------------------------------------------------
 # spectrum
 
+def _scalar(f, name):
+    return float(np.asarray(f[name][()]).reshape(-1)[0])
+
+
+SPECTRUM_V1 = ("written by an older sheardem (spectrum format_version 1: its anisotropy is the "
+               "lattice-biased ratio 2<E cos4t>/<E> with errors that ignore time correlation): "
+               "re-run sheardem spectrum (or the run) with a current sheardem")
+
+
 class Spectrum:
+    """A spectrum.h5 of format_version 2 (docs/spectrum.md). The anisotropy numbers are the
+    spectrum stage's (C++): this reader computes none. Version 1 files are refused (SPECTRUM_V1)."""
+
     def __init__(self, path):
         self.path = path
         with h5py.File(path, "r") as f:
-            check_format(f, path, "sheardem-spectrum")
+            if check_format(f, path, "sheardem-spectrum") < 2:
+                raise InputError(f"{path}: {SPECTRUM_V1}")
             a = f.attrs
             try:
                 self.kx = f["grid/kx"][:]
@@ -142,12 +157,27 @@ class Spectrum:
                 self.shell_count = f["shells/count"][:]
                 self.shell_E = f["shells/E"][:]
                 self.shell_E_se = f["shells/E_se"][:]
-                self.shell_A = f["shells/anisotropy"][:]
-                self.shell_A_se = f["shells/anisotropy_se"][:]
-                self.A = float(np.asarray(f["anisotropy_index"][()]).reshape(-1)[0])
-                self.A_se = float(np.asarray(f["anisotropy_index_se"][()]).reshape(-1)[0])
+                # the old per-shell ratio, biased on the lattice: kept only as `legacy`
+                self.shell_A_legacy = f["shells/anisotropy_legacy"][:]
+                self.shell_A_legacy_se = f["shells/anisotropy_legacy_se"][:]
+                # the unbiased index over shells j >= 3 with its honest se (docs/spectrum.md)
+                self.A = _scalar(f, "anisotropy_index")
+                self.A_se = _scalar(f, "anisotropy_index_se")
+                g = f["anisotropy"]
+                self.aniso = {k: g[k][:] for k in ("shell", "k", "A", "A_se", "A_se_fit", "A_se_jackknife")}
+                for k in ("index_j1", "index_j1_se", "index_j3", "index_j3_se", "index_j3_h07",
+                          "index_j3_h14", "systematic", "cross_check_index", "cross_check_index_se",
+                          "legacy_index", "legacy_index_se"):
+                    self.aniso[k] = _scalar(g, k)
+                self.aniso["method"] = _attr_str(g.attrs["method"])
+                self.aniso["knot_spacing"] = _attr_float(g.attrs, "knot_spacing")
+                self.aniso["n_bins"] = int(_attr_float(g.attrs, "n_bins"))
+                self.aniso["converged"] = bool(int(_attr_float(g.attrs, "converged")))
+                self.errors = {k: _scalar(f, f"errors/{k}") for k in
+                               ("tau_int", "n_effective", "n_blocks", "block_length", "blocks_long_enough")}
             except KeyError as e:
-                raise InputError(f"{path}: missing dataset {e} (docs/spectrum.md layout)") from None
+                raise InputError(f"{path}: missing dataset or attribute {e} (docs/spectrum.md, "
+                                 "format_version 2 layout)") from None
             self.n_particles = int(np.asarray(a.get("n_particles", -1)).reshape(-1)[0])
             self.box_length = _attr_float(a, "box_length")
             self.n_samples = int(np.asarray(a.get("n_samples", 0)).reshape(-1)[0])
@@ -159,7 +189,38 @@ class Spectrum:
             self.phi = _attr_float(a, "phi", _attr_float(a, "phi0"))
             self.rate = _attr_float(a, "rate", _attr_float(a, "shear_rate"))
             self.n_seeds = int(np.asarray(a.get("n_seeds", 0)).reshape(-1)[0]) or None
+        self.systematic = self.aniso["systematic"]
         self.label_source = "attributes" if (self.phi is not None and self.rate is not None) else None
+
+    def anisotropy_summary(self):
+        """The stage's numbers every figure JSON and check quotes (one dict)."""
+        a, e = self.aniso, self.errors
+        return {"anisotropy_index": self.A, "anisotropy_index_se": self.A_se,
+                "shells_used": "j >= 3", "systematic": self.systematic,
+                "index_j1": a["index_j1"], "index_j1_se": a["index_j1_se"],
+                "index_j3": a["index_j3"], "index_j3_se": a["index_j3_se"],
+                "index_j3_h07": a["index_j3_h07"], "index_j3_h14": a["index_j3_h14"],
+                "cross_check_index": a["cross_check_index"], "cross_check_index_se": a["cross_check_index_se"],
+                "legacy_index_biased": a["legacy_index"], "legacy_index_biased_se": a["legacy_index_se"],
+                "method": a["method"], "knot_spacing": a["knot_spacing"], "converged": a["converged"],
+                "tau_int_samples": e["tau_int"], "n_effective": e["n_effective"],
+                "n_blocks": e["n_blocks"], "block_length_samples": e["block_length"],
+                "blocks_long_enough": bool(e["blocks_long_enough"] >= 0.5),
+                "n_samples": self.n_samples, "n_seeds": self.n_seeds,
+                "se_over": "seeds" if self.n_seeds else "block jackknife / fit residual (larger)",
+                "shells": {"j": a["shell"], "k": a["k"], "A": a["A"], "A_se": a["A_se"],
+                           "A_se_fit": a["A_se_fit"], "A_se_jackknife": a["A_se_jackknife"]}}
+
+    def error_note(self):
+        """One line on how honest the se is: seeds, or tau_int, n_eff and the block length."""
+        e = self.errors
+        if self.n_seeds:
+            return f"se over {self.n_seeds} seeds"
+        s = (f"tau_int = {e['tau_int']:.3g} samples, n_eff = {e['n_effective']:.3g} of {self.n_samples}, "
+             f"{int(e['n_blocks'])} blocks of {e['block_length']:.3g} samples")
+        if e["blocks_long_enough"] < 0.5:
+            s += " (WARNING: blocks shorter than 5 tau_int, the jackknife se may be too small)"
+        return s
 
 
 def params_from_resolved_deck(spec):
@@ -271,6 +332,16 @@ class Theory:
             self.closure = {k: (_attr_str(cl[k]) if isinstance(cl[k], (str, bytes)) else
                                 float(np.asarray(cl[k]).reshape(-1)[0])) for k in cl}
             self.deck = parse_deck(_attr_str(f.attrs.get("resolved_deck", "")))
+            # issue 12: where first order holds (attributes of /validity; absent in older files)
+            v = f["validity"].attrs if "validity" in f else None
+            self.validity = None if v is None else {
+                k: _attr_float(v, k) for k in ("k_exceptional", "P", "max_eps_a") if k in v}
+            # the consistent constructions, when the file has them: (path of the 2D map, or of the
+            # [4][nx][ny] stack and the index of E_1)
+            self.exact_E = "exact/E" in f
+            self.fluctuation_E = "fluctuation/E" in f
+            if self.exact_E:
+                self.exact_E1 = f["exact/E"][0]
         if self.dk is None and len(self.kx) > 1:
             self.dk = float(self.kx[1] - self.kx[0])
         self.box_length = 2 * math.pi / self.dk if self.dk else None
