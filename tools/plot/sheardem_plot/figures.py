@@ -245,12 +245,14 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
         ax1.errorbar(s.shell_k[ok], s.shell_E[ok], yerr=s.shell_E_se[ok], fmt="o", ms=3, color=col,
                      capsize=2, lw=0.8, label=lab)
         a = s.aniso
-        ax2.errorbar(a["k"], a["A"], yerr=a["A_se"], fmt="o", ms=3, color=col, capsize=2, lw=0.8,
+        fa = np.isfinite(a["A"]) & np.isfinite(a["A_se"]) & (a["k"] > 0)
+        ax2.errorbar(a["k"][fa], a["A"][fa], yerr=a["A_se"][fa], fmt="o", ms=3, color=col, capsize=2, lw=0.8,
                      label=f"stage fit per shell; index (j >= 3) A = {pm(s.A, s.A_se)}")
-        ax2.plot(s.shell_k, s.shell_A_legacy, "x", color=col, ms=3, alpha=0.45,
+        fl = np.isfinite(s.shell_A_legacy) & (s.shell_k > 0)
+        ax2.plot(s.shell_k[fl], s.shell_A_legacy[fl], "x", color=col, ms=3, alpha=0.45,
                  label="legacy ratio 2<E cos4θ>/<E> (biased)" if i == 0 else None)
         k3 = a["k"][a["shell"] >= 3]
-        if k3.size:
+        if k3.size and np.isfinite(s.A) and np.isfinite(s.A_se):
             ax2.fill_between([k3.min(), k3.max()], s.A - s.A_se, s.A + s.A_se, color=col, alpha=0.15, lw=0)
         v = an.spectrum_verdict(s, nsig, a_min)
         z_sh = np.asarray(a["A"]) / np.asarray(a["A_se"])
@@ -274,7 +276,10 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
     ax1.set_title("(a) isotropic spectrum (shell means)")
     ax1.legend(loc="best")
     ax2.axhline(0, color="k", lw=0.6)
-    ax2.set_xscale("log")
+    if any(np.isfinite(s.aniso["A"]).any() or np.isfinite(s.shell_A_legacy).any() for s in specs):
+        ax2.set_xscale("log")
+    else:
+        ax2.text(0.5, 0.5, "no finite per-shell A in the file(s)", transform=ax2.transAxes, ha="center")
     ax2.set_xlabel(KD)
     ax2.set_ylabel(r"shell anisotropy $A_j$")
     ax2.set_title(r"(b) $\ln E = s(\ln|n|) + \ln(1 + A_j\cos 4\theta)$; $A > 0$: quadrupole", fontsize=9)
