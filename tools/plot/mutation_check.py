@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Mutation check of test_sheardem_plot.py: each deliberate bug below must make its tests fail
+(CAUGHT). Restores every file after each run.  /usr/bin/python3 tools/plot/mutation_check.py [NAME...]"""
+import os
+import subprocess
+import sys
+
+os.chdir(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
+P = "tools/plot/sheardem_plot/"
+S = "tools/synthetic/gaussian_field.py"
+bugs = [
+ ("no_estimator", P+"analysis.py", "def grid_step(kx):", "def set_anisotropy():\n    pass\n\n\ndef grid_step(kx):", ["StageNumbers.test_no_python_anisotropy_estimator_left"]),
+ ("A read from legacy", P+"h5io.py", 'self.A = _scalar(f, "anisotropy_index")', 'self.A = _scalar(f, "anisotropy/legacy_index")', ["StageNumbers.test_quotes_the_file_not_the_map"]),
+ ("v1 accepted", P+"h5io.py", '"sheardem-spectrum") < 2:', '"sheardem-spectrum") < 1:', ["StageNumbers.test_version_1_refused_with_the_reason"]),
+ ("errors defaulted", P+"h5io.py", '{k: _scalar(f, f"errors/{k}") for k in', '{k: (_scalar(f, f"errors/{k}") if f"errors/{k}" in f else float("nan")) for k in', ["StageNumbers.test_missing_v2_dataset_names_it"]),
+ ("systematic ignored", P+"analysis.py", 'sys_ = float(systematic) if systematic is not None and np.isfinite(systematic) else 0.0', 'sys_ = 0.0', ["StageNumbers.test_verdicts"]),
+ ("converged ignored", P+"analysis.py", '    if not converged:\n        v = "inconclusive"', '    if False:\n        v = "inconclusive"', ["StageNumbers.test_verdicts", "Check.test_short_blocks_and_unconverged_fit_are_said"]),
+ ("spectrum --require rc", P+"figures.py", 'rc = 1 if bad else 0', 'rc = 0', ["StageNumbers.test_spectrum_require_quadrupole_exit_status"]),
+ ("fig3 validity ignored", P+"figures.py", 'valid = val["k_limit"] if (val["usable"] and name == "paper E1") else (km_th if name != "paper E1" else None)', 'valid = km_th', ["TheoryFig3.test_fig3_ratio_from_stage_numbers_on_valid_shells", "TheoryFig3.test_fig3_without_validity_gives_no_agreement_number"]),
+ ("stage rc unchecked", P+"stage.py", '    if r.returncode != 0:\n', '    if False:\n', ["TheoryFig3.test_stage_error_is_an_input_error"]),
+ ("verdict on j1", P+"analysis.py", 'return anisotropy_verdict(spec.A, spec.A_se,', 'return anisotropy_verdict(spec.aniso["index_j1"], spec.A_se,', ["Check.test_require_quadrupole_uses_the_j3_index"]),
+ ("no consistency check", P+"checks.py", 'if not (math.isfinite(j3) and abs(j3 - s.A) <= 1e-9 * max(1.0, abs(s.A))):', 'if False:', ["Check.test_sign_flip_must_be_consistent"]),
+ ("no blocks warning", P+"h5io.py", 'if e["blocks_long_enough"] < 0.5:', 'if e["blocks_long_enough"] < -1:', ["Check.test_short_blocks_and_unconverged_fit_are_said"]),
+ ("theory all shells", P+"checks.py", 'use = an.shells_below(k, val["k_limit"])', 'use = np.ones_like(k, dtype=bool)', ["Check.test_theory_checks"]),
+ ("theory silent pass without validity", P+"analysis.py", '''    if validity is None:
+        return {"usable": False,''', '''    if validity is None:
+        validity = {"k_exceptional": 1e9, "max_eps_a": 0.0}
+    if validity is None:
+        return {"usable": False,''', ["Check.test_theory_checks"]),
+ ("theory max_eps_a ignored", P+"analysis.py", 'if mea >= 1.0:', 'if mea >= 1e9:', ["Check.test_theory_checks"]),
+ ("skips count as passes", P+"checks.py", 'and any(not i.get("skipped") for i in self.items)', 'and bool(self.items)', ["Check.test_a_check_of_skips_only_fails"]),
+ ("fig1 no run spectrum", P+"figures.py", 'p = os.path.join(rundir, "spectrum.h5")\n        if not', 'p = os.path.join(rundir, "spectrum_run.h5")\n        if not', ["Figures.test_fig1_json_quotes_the_run_spectrum"]),
+ ("fig2 drops tau", P+"figures.py", '''        num = s.anisotropy_summary()
+        num.pop("shells")
+        panels.append({"panel": li''', '''        num = s.anisotropy_summary()
+        num.pop("shells")
+        num.pop("tau_int_samples")
+        panels.append({"panel": li''', ["Figures.test_fig2_sweep_layout_rows_phi_columns_rate"]),
+ ("generator cos 2", S, "(1.0 + a0 * np.cos(4 * th))", "(1.0 + a0 * np.cos(2 * th))", ["SyntheticField.test_planted_and_isotropic_mode_variances", "SyntheticField.test_field_at_particles_has_the_planted_ratio"]),
+ ("generator sigma = var", S, "sigma = np.sqrt(var * (u_rms ** 2 / 2.0) / var.sum())", "sigma = var * np.sqrt((u_rms ** 2 / 2.0) / var.sum())", ["SyntheticField.test_field_at_particles_has_the_planted_ratio"]),
+ ("generator seed ignored", S, "rng = np.random.default_rng(seed)", "rng = np.random.default_rng()", ["SyntheticField.test_dump_layout_and_seed"]),
+ ("generator box tilt missing", S, 'fh.write(f"ITEM: BOX BOUNDS xy xz yz pp pp pp\\n0 {L!r} 0\\n', 'fh.write(f"ITEM: BOX BOUNDS xy xz yz pp pp pp\\n0 {L!r}\\n', ["SyntheticField.test_dump_layout_and_seed"]),
+]
+only = sys.argv[1:]
+for name, path, old, new, tests in bugs:
+    if only and name not in only:
+        continue
+    src = open(path).read()
+    assert src.count(old) == 1, (name, src.count(old))
+    open(path, "w").write(src.replace(old, new))
+    try:
+        r = subprocess.run(["/usr/bin/python3", "-m", "unittest"] + [f"test_sheardem_plot.{t}" for t in tests],
+                           cwd="tools/plot", capture_output=True, text=True)
+        res = r.stderr.strip().splitlines()[-1]
+        print(f"{'CAUGHT' if r.returncode else 'MISSED'}  {name:40s} {', '.join(tests)} -> {res}", flush=True)
+    finally:
+        open(path, "w").write(src)
