@@ -43,6 +43,14 @@ Command add_theory_command(CLI::App& parent) {
     const auto& k = s.coef;
     std::printf("closure %s + contact %s at phi0 = %.6g, eps = %.6g\n", p.theory.closure.c_str(),
                 p.theory.contact.c_str(), k.phi0, k.eps);
+    if (p.theory.contact == "frictional") {
+      if (s.mu_c.source == "deck")
+        std::printf("mu_c = %.6g (deck)\n", s.mu_c.value);
+      else
+        std::printf("mu_c = %.6g = %.6g %+g x %.2g (steady sigma_xy / p +- SE over %.3g <= strain <= %.3g, %lld rows of %s)\n",
+                    s.mu_c.value, s.mu_c.mean, s.mu_c.shift_se, s.mu_c.se, s.mu_c.strain_lo, s.mu_c.strain_hi,
+                    static_cast<long long>(s.mu_c.rows), s.mu_c.source.c_str());
+    }
     std::printf("theta0 = %.6g  p0 = %.6g  p_phi = %.6g  p_theta = %.6g  J = %.6g\n", k.theta0,
                 k.p0, k.p_phi, k.p_theta, k.J());
     std::printf("eta0 = %.6g  xi0 = %.6g  kappa0 = %.6g  eta_phi = %.6g  eta_theta = %.6g\n",

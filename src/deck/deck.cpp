@@ -551,7 +551,14 @@ TheoryParams read_theory(const Section& s, const Params& p) {
   t.mu_c = s.real("mu_c", t.mu_c, closed(0, 10));
   t.mu_c_from = s.text("mu_c_from", "");
   if (s.has("mu_c") && s.has("mu_c_from"))
-    s.fail("mu_c_from", "contradicts mu_c (give one)", "mu_c = number or mu_c_from = \"<run>/timeseries.h5\"");
+    s.fail("mu_c_from", "contradicts mu_c (give one)", "mu_c = number or mu_c_from = \"<run folder or its timeseries.h5>\"");
+  t.mu_c_shift_se = s.real("mu_c_shift_se", t.mu_c_shift_se, closed(-5, 5));
+  if (s.has("mu_c_shift_se") && t.mu_c_from.empty())
+    s.fail("mu_c_shift_se", "needs mu_c_from (the SE is that of the run's friction)", "mu_c_from = \"<run folder>\"");
+  t.omega_block = s.boolean("omega_block", t.omega_block);
+  if (!t.mu_c_from.empty() && t.contact != "frictional")
+    s.fail("mu_c_from", fmt::format("mu_c is used by contact = \"frictional\" only (contact = \"{}\")", t.contact),
+           "contact = \"frictional\" with mu_c_from, or no mu_c_from");
   t.phi0 = s.real("phi0", p.system.phi, open(0, 1));
   t.eps = s.real("eps", p.shear.rate, closed(0, 1));
   t.theta0 = s.real("theta0", t.theta0, at_least(0));

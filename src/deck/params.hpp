@@ -79,7 +79,9 @@ struct TheoryParams {
   std::string closure = "jenkins_richman";  // kinetic part: "jenkins_richman", "garzo_dufty", "given"
   std::string contact = "none";             // contact part: "none" (option A), "frictional" (B)
   double mu_c = 0.3;         // option B: eta_con = mu_c p_con / eps
-  std::string mu_c_from;     // a sheardem run's timeseries.h5: mu_c = its steady sigma_xy / p
+  std::string mu_c_from;     // a sheardem run (folder or timeseries.h5): mu_c = its steady sigma_xy / p
+  double mu_c_shift_se = 0;  // with mu_c_from: mu_c = mean + shift * SE (the theory band)
+  bool omega_block = true;   // /exact and /fluctuation: full L (B19); false: L0 + eps L1
   double phi0 = 0;           // homogeneous area fraction (derived default: system.phi)
   double eps = 0;            // scaled shear rate gammadot t_m (derived default: shear.rate)
   double theta0 = 0;         // homogeneous temperature; 0: from eps^2 eta = chi

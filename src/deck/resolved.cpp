@@ -143,8 +143,11 @@ void write_theory(Writer& w, const TheoryParams& t) {
   w.entry("contact", toml_string(t.contact), "\"none\" (option A) or \"frictional\" (option B)");
   if (t.mu_c_from.empty())
     w.real("mu_c", t.mu_c, "option B: eta_con = mu_c p_con / eps");
-  else
+  else {
     w.entry("mu_c_from", toml_string(t.mu_c_from), "option B: mu_c = steady sigma_xy / p of this run");
+    w.real("mu_c_shift_se", t.mu_c_shift_se, "mu_c = that mean + shift * its standard error");
+  }
+  w.boolean("omega_block", t.omega_block, "/exact, /fluctuation: full L (true) or L0 + eps L1 (false)");
   w.real("phi0", t.phi0, "homogeneous area fraction");
   w.real("eps", t.eps, "scaled shear rate gammadot t_m");
   w.real("theta0", t.theta0, "homogeneous temperature (0: from eps^2 eta = chi)");

@@ -26,7 +26,7 @@ const std::vector<SectionSchema>& schema() {
        {"enabled", "grid", "k_max", "method", "tolerance", "strain_min", "strain_max", "every", "file"},
        {}},
       {"theory",  // [theory]: keys here
-       {"closure", "contact", "mu_c", "mu_c_from", "phi0", "eps", "theta0", "a0_over_kn", "phi_inf", "phi_c",
+       {"closure", "contact", "mu_c", "mu_c_from", "mu_c_shift_se", "omega_block", "phi0", "eps", "theta0", "a0_over_kn", "phi_inf", "phi_c",
         "p0", "p_phi", "p_theta", "eta0", "eta_phi", "eta_theta", "xi0", "kappa0", "omega_phi",
         "omega_theta", "box_length", "n_modes", "fd_step", "noise", "noise_shear_amplitude",
         "fluctuation_k_step", "file"},

@@ -101,7 +101,10 @@ SteadyCovariance steady_covariance(const Coefficients& c, const NoiseSpec& noise
   const double shear_speed = std::abs(c.eps * kx);  // |dk_y / dt| along the sheared wave vector
   const double dir = kx * c.eps >= 0 ? 1.0 : -1.0;  // going back in time, k_y moves by + eps k_x s
   double qy = ky;
-  Node node(hydro_matrix(c, kx, qy), noise_covariance(noise, c, kx, qy));
+  auto L = [&](double qx, double q) {
+    return solver.omega_block ? hydro_matrix(c, qx, q) : Mat4(L0_matrix(c, qx, q) + c.eps * L1_matrix(c, qx, q));
+  };
+  Node node(L(kx, qy), noise_covariance(noise, c, kx, qy));
   Mat4 Phi = Mat4::Identity();
   for (out.steps = 1; out.steps <= solver.max_steps; ++out.steps) {
     const double dt_shear = shear_speed > 0 ? solver.k_step * std::hypot(kx, qy) / shear_speed : kInf;
@@ -109,7 +112,7 @@ SteadyCovariance steady_covariance(const Coefficients& c, const NoiseSpec& noise
     const double dt = std::min(dt_shear, dt_relax);
     if (!std::isfinite(dt)) break;
     const double next_qy = qy + dir * shear_speed * dt;
-    const Node older(hydro_matrix(c, kx, next_qy), noise_covariance(noise, c, kx, next_qy));
+    const Node older(L(kx, next_qy), noise_covariance(noise, c, kx, next_qy));
     Mat4 Fn, Qn, Fo, Qo;
     node.half(0.5 * dt, Fn, Qn);
     older.half(0.5 * dt, Fo, Qo);

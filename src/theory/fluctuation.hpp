@@ -48,9 +48,12 @@ struct SolverSpec {
   double k_step = 0.05;
   double tol = 1e-10;
   int max_steps = 20000;
+  // The operator: the full L of (B19) (omega block in), or L0 + eps L1 without it (the omega
+  // block is O(eps), not O(eps^2), when theta0 ~ eps^2: THEORY.md 9; the theory band of fig3).
+  bool omega_block = true;
 };
 
-// The steady covariance at the lab point (kx, ky) under the full L of (B19).
+// The steady covariance at the lab point (kx, ky) under the full L of (B19) (or L0 + eps L1).
 SteadyCovariance steady_covariance(const Coefficients& c, const NoiseSpec& noise, double kx,
                                    double ky, const SolverSpec& solver = {});
 

@@ -52,8 +52,8 @@ bool merged12(const LabelledModes& m) {
 TheoryMaps theory_maps(const Coefficients& c, double dk, int n, double h_rel, const NoiseSpec& noise,
                        const SolverSpec& solver, double box_length) {
   const std::size_t side = 2 * static_cast<std::size_t>(n) + 1, size = side * side;
-  const auto full = grid_modes(Operator::full, c, dk, n);
   const auto l0l1 = grid_modes(Operator::L0L1, c, dk, n);
+  const auto full = solver.omega_block ? grid_modes(Operator::full, c, dk, n) : l0l1;
   const auto l0 = grid_modes(Operator::L0, c, dk, n);
   TheoryMaps out;
   init(out.exact, size), init(out.exact_L0L1, size), init(out.first_order_exact_L0, size);

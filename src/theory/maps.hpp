@@ -35,6 +35,8 @@ struct TheoryMaps {
   FluctuationMaps fluctuation;
 };
 
+// solver.omega_block = false puts L0 + eps L1 in place of the full L in `exact` (then equal to
+// `exact_L0L1`) and in the fluctuation spectrum; validity and the other maps do not change.
 TheoryMaps theory_maps(const Coefficients& c, double dk, int n, double h_rel, const NoiseSpec& noise,
                        const SolverSpec& solver, double box_length);
 

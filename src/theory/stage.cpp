@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "deck/deck.hpp"
@@ -37,11 +39,50 @@ void write_modes(io::H5File& f, const std::string& g, const ModeMaps& m, std::si
 
 // mu_c of option B from a simulation: the steady macroscopic friction sigma_xy / p of a sheardem
 // run (the mean over the second half of the run in strain, as the run summary reports it).
-double fitted_mu_c(const std::string& timeseries_path) {
-  const io::TimeSeries ts = io::read_timeseries(timeseries_path);
+MuC fitted_mu_c(const std::string& from, double shift_se) {
+  namespace fs = std::filesystem;
+  auto fail = [&](const std::string& why) {
+    return std::invalid_argument(fmt::format("theory.mu_c_from = \"{}\": {}", from, why));
+  };
+  std::error_code ec;
+  if (!fs::exists(from, ec)) throw fail("no such file or folder (relative paths are from the working directory)");
+  const std::string path = fs::is_directory(from, ec) ? (fs::path(from) / "timeseries.h5").string() : from;
+  if (!fs::exists(path, ec)) throw fail("no timeseries.h5 in this folder (not a sheardem run folder, or not run yet)");
+  const io::TimeSeries ts = [&] {
+    try {
+      return io::read_timeseries(path);
+    } catch (const std::exception& e) {
+      throw fail(fmt::format("{} is not a readable sheardem time series ({})", path, e.what()));
+    }
+  }();
+  for (const char* col : {"strain", "friction"})
+    if (std::find(ts.names.begin(), ts.names.end(), col) == ts.names.end())
+      throw fail(fmt::format("{} has no column '{}' (a sheardem run's timeseries.h5 has strain and friction)", path, col));
   const Window w = steady_window(ts.column("strain"));
-  if (w.count == 0) throw std::runtime_error(timeseries_path + ": no time-series rows to fit mu_c from");
-  return block_mean(ts.column("friction"), w).mean;
+  if (w.count == 0) throw fail(fmt::format("{} has no rows in the steady window", path));
+  const MeanError m = block_mean(ts.column("friction"), w);
+  if (!std::isfinite(m.mean) || !(m.mean >= 0))
+    throw fail(fmt::format("{}: steady sigma_xy / p = {} is not a friction coefficient (>= 0)", path, m.mean));
+  if (shift_se != 0 && !(m.error > 0))
+    throw fail(fmt::format("{}: {} rows in the steady window give no standard error (10 blocks need >= 10 rows), "
+                           "so mu_c_shift_se = {} has nothing to shift by", path, w.count, shift_se));
+  MuC r;
+  r.mean = m.mean, r.se = m.error, r.shift_se = shift_se;
+  r.value = m.mean + shift_se * m.error;
+  if (!(r.value >= 0))
+    throw fail(fmt::format("mu_c = {} + ({}) x {} = {} < 0", m.mean, shift_se, m.error, r.value));
+  r.strain_lo = w.lo, r.strain_hi = w.hi;
+  r.rows = static_cast<std::int64_t>(w.count);
+  r.source = path;
+  return r;
+}
+
+MuC mu_c_of(const TheoryParams& t) {
+  if (!t.mu_c_from.empty()) return fitted_mu_c(t.mu_c_from, t.mu_c_shift_se);
+  MuC r;
+  r.value = r.mean = t.mu_c;
+  r.source = "deck";
+  return r;
 }
 
 ClosureSpec closure_spec(const Params& p) {
@@ -53,7 +94,7 @@ ClosureSpec closure_spec(const Params& p) {
   c.a0_over_kn = p.theory.a0_over_kn;
   c.phi_inf = p.theory.phi_inf;
   c.phi_c = p.theory.phi_c;
-  c.mu_c = p.theory.mu_c_from.empty() ? p.theory.mu_c : fitted_mu_c(p.theory.mu_c_from);
+  c.mu_c = mu_c_of(p.theory).value;
   return c;
 }
 
@@ -76,6 +117,7 @@ StageSummary run_theory_stage(const Params& p) {
   out.coef = c;
   const ClosureSpec spec = closure_spec(p);
   const TheoryParams& t = p.theory;
+  out.mu_c = mu_c_of(t);
   const double dk = 2 * kPi / t.box_length;
   const auto n = static_cast<std::size_t>(t.n_modes);
 
@@ -122,6 +164,7 @@ StageSummary run_theory_stage(const Params& p) {
   const NoiseSpec noise{noise_from_name(t.noise), t.noise_shear_amplitude};
   SolverSpec solver;
   solver.k_step = t.fluctuation_k_step;
+  solver.omega_block = t.omega_block;
   const TheoryMaps maps = theory_maps(c, dk, static_cast<int>(n), t.fd_step, noise, solver, t.box_length);
   out.k_exceptional = maps.validity.k_exceptional;
   out.k_exceptional_numerical = maps.validity.k_exceptional_numerical;
@@ -139,6 +182,15 @@ StageSummary run_theory_stage(const Params& p) {
     f.write_attr("/closure", "kinetic", name_of(spec.kinetic));
     f.write_attr("/closure", "contact", name_of(spec.contact));
     f.write_attr("/closure", "mu_c", spec.mu_c);
+    f.write_attr("/closure", "mu_c_source", out.mu_c.source);
+    f.write_attr("/closure", "mu_c_mean", out.mu_c.mean);
+    f.write_attr("/closure", "mu_c_se", out.mu_c.se);
+    f.write_attr("/closure", "mu_c_shift_se", out.mu_c.shift_se);
+    if (out.mu_c.source != "deck") {
+      f.write_attr("/closure", "mu_c_strain_lo", out.mu_c.strain_lo);
+      f.write_attr("/closure", "mu_c_strain_hi", out.mu_c.strain_hi);
+      f.write_attr("/closure", "mu_c_rows", out.mu_c.rows);
+    }
     f.write_attr("/closure", "e_n", spec.e_n);
     f.write_attr("/closure", "k_n", spec.k_n);
     f.write_attr("/closure", "a0", spec.a0_over_kn * spec.k_n);
@@ -173,7 +225,10 @@ StageSummary run_theory_stage(const Params& p) {
     f.write_attr("/spectra", "construction",
                  "paper: first order on the small-k basis of App. C/D, Eqs. (6)-(8)");
 
-    write_modes(f, "/exact", maps.exact, side, "exact eigenvectors of L(k) (B19) at fixed k");
+    write_modes(f, "/exact", maps.exact, side,
+                t.omega_block ? "exact eigenvectors of L(k) (B19) at fixed k"
+                              : "exact eigenvectors of L0 + eps L1 at fixed k (omega_block = false)");
+    f.write_attr("/exact", "omega_block", static_cast<std::int64_t>(t.omega_block));
     f.write_attr("/exact", "max_continuity_residual", maps.exact.max_continuity_residual);
     write_modes(f, "/exact_L0L1", maps.exact_L0L1, side, "exact eigenvectors of L0 + eps L1 at fixed k");
     f.write_attr("/exact_L0L1", "max_continuity_residual", maps.exact_L0L1.max_continuity_residual);
@@ -187,7 +242,9 @@ StageSummary run_theory_stage(const Params& p) {
     f.write_attr("/fluctuation", "noise", name_of(noise.model));
     f.write_attr("/fluctuation", "noise_description", description_of(noise.model));
     f.write_attr("/fluctuation", "noise_shear_amplitude", noise.shear_amplitude);
-    f.write_attr("/fluctuation", "operator", "L (B19) along k_y(t) = k_y0 - eps k_x t");
+    f.write_attr("/fluctuation", "operator", t.omega_block ? "L (B19) along k_y(t) = k_y0 - eps k_x t"
+                                                           : "L0 + eps L1 (omega block off) along k_y(t) = k_y0 - eps k_x t");
+    f.write_attr("/fluctuation", "omega_block", static_cast<std::int64_t>(t.omega_block));
     f.write_attr("/fluctuation", "E_equipartition", t.box_length * t.box_length * c.theta0);
     f.write_attr("/fluctuation", "k_step", solver.k_step);
     f.write_attr("/fluctuation", "unconverged", fl.unconverged);

@@ -9,7 +9,20 @@
 
 namespace sheardem::theory {
 
-double fitted_mu_c(const std::string& timeseries_path);  // steady sigma_xy / p of a run
+// mu_c of option B and where it came from. From a run (`mu_c_from`, a run folder or its
+// timeseries.h5): the steady sigma_xy / p, the run summary's estimator (src/stages/statistics.hpp:
+// mean of the `friction` column over the second half of the run in strain, SE of 10 block means),
+// shifted by `mu_c_shift_se` SE. Throws std::invalid_argument "theory.mu_c_from = "...": why".
+struct MuC {
+  double value = 0;             // what the closure uses
+  double mean = 0, se = 0;      // the run's steady friction (se = 0 for a deck value)
+  double shift_se = 0;          // value = mean + shift_se * se
+  double strain_lo = 0, strain_hi = 0;
+  std::int64_t rows = 0;        // time-series rows in the window
+  std::string source;           // "deck" or the timeseries.h5 read
+};
+MuC fitted_mu_c(const std::string& from, double shift_se = 0);
+MuC mu_c_of(const TheoryParams& t);
 ClosureSpec closure_spec(const Params& p);  // kinetic, contact, e_n, k_n, a0, phi_inf, phi_c, mu_c
 // The homogeneous-state coefficients the deck asks for; throws std::runtime_error (with the
 // reason) when the balance has no solution.
@@ -21,6 +34,7 @@ struct StageSummary {
   std::string path;
   double k_exceptional = 0, k_exceptional_numerical = 0;  // /validity
   std::int64_t fluctuation_unconverged = 0;
+  MuC mu_c;
 };
 
 // Computes everything and writes <output.dir>/<theory.file> atomically.
