@@ -151,7 +151,9 @@ def write_spectrum(path, A=0.3, A_se=0.03, grid=64, L=50.0, rel_se=0.02, attrs=N
 
 
 def write_theory(path, amp=0.6, n_modes=32, L=100.0, tau_sign=1.0, validity=None, exact=False,
-                 fluctuation=False):
+                 fluctuation=False, closure=None, omega_block=None):
+    """exact: True, the old [4][nx][ny] stack /exact/E; "maps", /exact/E1..E4 as the stage writes
+    them. closure: attributes of /closure (kinetic, mu_c, mu_c_se, mu_c_shift_se, mu_c_source)."""
     dk = 2 * np.pi / L
     k1 = dk * np.arange(-n_modes, n_modes + 1)
     E1 = cos4_map(k1, k1, amp, slope=0.5)
@@ -165,7 +167,9 @@ def write_theory(path, amp=0.6, n_modes=32, L=100.0, tau_sign=1.0, validity=None
         c.attrs["phi0"] = 0.84
         c.attrs["eps"] = 2.5e-5
         c.attrs["mode1_slowest"] = 1
-        f.create_group("closure")
+        cg = f.create_group("closure")
+        for kk, v in (closure or {}).items():
+            cg.attrs[kk] = v
         f["relaxation/k"] = k
         f["relaxation/k"].attrs["dk"] = dk
         f["relaxation/lambda_re"] = lam
@@ -181,10 +185,17 @@ def write_theory(path, amp=0.6, n_modes=32, L=100.0, tau_sign=1.0, validity=None
             g = f.create_group("validity")
             for kk, v in validity.items():
                 g.attrs[kk] = v
-        if exact:
+        if exact == "maps":
+            for l in (1, 2, 3, 4):
+                f[f"exact/E{l}"] = E1.T
+        elif exact:
             f["exact/E"] = np.stack([E1, E1, E1, E1])
         if fluctuation:
             f["fluctuation/E"] = E1
+            f["fluctuation"].attrs["E_equipartition"] = 1.0
+        for g in ("exact", "fluctuation"):
+            if omega_block is not None and g in f:
+                f[g].attrs["omega_block"] = int(omega_block)
 
 
 FAKE = """#!/usr/bin/python3
@@ -197,7 +208,8 @@ with open(os.environ["FAKE_SHEARDEM_LOG"], "a") as fh:
 if not a or a[0] != "anisotropy":
     sys.exit("fake sheardem: only the anisotropy command")
 m = a[a.index("--map") + 1]
-r = json.loads(os.environ["FAKE_SHEARDEM_RESPONSES"])[m]
+R = json.loads(os.environ["FAKE_SHEARDEM_RESPONSES"])
+r = R.get(os.path.basename(a[1]) + ":" + m) or R[m]
 if "exit" in r:
     print(r["message"], file=sys.stderr)
     sys.exit(r["exit"])
@@ -376,6 +388,83 @@ class TheoryFig3(unittest.TestCase):
             self.assertEqual(js["summary"]["n_valid_shells"], 0)
             self.assertIsNone(js["summary"]["ratio"])
             self.assertIn("no /validity", out)
+
+    def test_agreement_number_with_band_and_seeds(self):
+        # MD A = 0.1 +- 0.02 on all 31 shells; nominal exact E1 A = 0.4 -> R = 0.25. Band members
+        # (exact E1): JR mu_c -2 SE 0.5, +2 SE 0.2, omega off 0.4; GD +2 SE 0.5 (listed first), GD
+        # nominal 0.25 (R = 0.4, the GD nominal whatever the order). Two seed spectra
+        # with A = 0.08 and 0.12 give R_s = 0.2, 0.3. The fluctuation E has A = 0.01 (~0): no ratio.
+        with tempfile.TemporaryDirectory() as d:
+            sp = os.path.join(d, "spectrum.h5")
+            write_spectrum(sp, A=0.1, A_se=0.01, shell_se=np.full(31, 0.02), L=50.0)
+            seeds = []
+            for i, a_s in enumerate((0.08, 0.12)):
+                seeds.append(os.path.join(d, f"seed{i}.h5"))
+                write_spectrum(seeds[-1], A=a_s, A_se=0.01, shell_se=np.full(31, 0.02), L=50.0)
+            files = {"nominal.h5": ("jenkins_richman", 0, True, 0.4),
+                     "jr_m2.h5": ("jenkins_richman", -2, True, 0.5), "jr_p2.h5": ("jenkins_richman", 2, True, 0.2),
+                     "jr_off.h5": ("jenkins_richman", 0, False, 0.4), "gd_p2.h5": ("garzo_dufty", 2, True, 0.5),
+                     "gd.h5": ("garzo_dufty", 0, True, 0.25)}
+            resp = {"/spectra/E1": shells_response(100.0, 63, lambda k: 0.3 + 0 * k),
+                    "/fluctuation/E": shells_response(100.0, 63, lambda k: 0.01 + 0 * k)}
+            for name, (cl, sh, om, A_ex) in files.items():
+                write_theory(os.path.join(d, name), L=100.0, n_modes=64, exact="maps", fluctuation=True,
+                             validity={"k_exceptional": 1.0, "P": 0.1, "max_eps_a": 2.0}, omega_block=om,
+                             closure={"kinetic": cl, "mu_c": 0.29 + 0.004 * sh, "mu_c_se": 0.004,
+                                      "mu_c_shift_se": float(sh), "mu_c_source": "run/timeseries.h5"})
+                resp[name + ":/exact/E1"] = shells_response(100.0, 63, lambda k, A=A_ex: A + 0 * k)
+            band = [os.path.join(d, n) for n in files if n != "nominal.h5"]
+            with FakeStage(d, resp):
+                rc, out = run(["fig3", sp, os.path.join(d, "nominal.h5"), "--out", os.path.join(d, "f3.png"),
+                               "--theory-band", *band, "--seeds", *seeds])
+            self.assertEqual(rc, 0, out)
+            js = load_json(os.path.join(d, "f3.json"))
+            tab = {(c["construction"], c["closure"]): c for c in js["agreement"]}
+            jr = tab[("exact E1", "jenkins_richman")]
+            self.assertEqual(jr["measure"], "ratio")
+            self.assertAlmostEqual(jr["R"], 0.25, places=6)
+            self.assertAlmostEqual(jr["R_se_shells"], 0.02 / 0.4 / math.sqrt(31), places=6)
+            self.assertAlmostEqual(jr["R_se_seeds"], np.std([0.2, 0.3], ddof=1) / math.sqrt(2), places=6)
+            self.assertAlmostEqual(jr["R_se_md"], jr["R_se_seeds"], places=12)  # the larger of the two
+            self.assertEqual(jr["n_band_members"], 3)
+            self.assertAlmostEqual(jr["R_band"][0], 0.2, places=6)
+            self.assertAlmostEqual(jr["R_band"][1], 0.5, places=6)
+            self.assertAlmostEqual(jr["R_error_total"], math.hypot(jr["R_se_md"], 0.15), places=6)
+            gd = tab[("exact E1", "garzo_dufty")]
+            self.assertAlmostEqual(gd["R"], 0.4, places=6)
+            self.assertEqual(gd["nominal"]["closure"], "garzo_dufty")
+            self.assertEqual(gd["R_band"], [0.2, 0.4])
+            self.assertAlmostEqual(tab[("exact E1", "all closures")]["R_band"][1], 0.5, places=6)
+            # the fluctuation E is ~0: the difference, never a ratio
+            fl = tab[("fluctuation E", "jenkins_richman")]
+            self.assertEqual(fl["measure"], "difference")
+            self.assertIsNone(fl["R"])
+            self.assertAlmostEqual(fl["D"], 0.09, places=6)
+            self.assertAlmostEqual(fl["D_se_shells"], 0.02 / math.sqrt(31), places=6)
+            # paper E1 with max_eps_a >= 1: valid nowhere, no number
+            self.assertIsNone(tab[("paper E1", "jenkins_richman")]["measure"])
+            self.assertIn("exact E1 (jenkins_richman): R = A_MD/A_th = 0.25", out)
+            self.assertIn("no ratio", out)
+
+    def test_theory_near_zero_is_never_divided_by(self):
+        k = 0.1 * np.arange(1, 11)
+        for th in (np.full(10, 1e-3), np.zeros(10), np.full(10, -0.02)):
+            rows = an.compare_shells(k, np.full(10, 0.1), np.full(10, 0.02), k, th, 2.0, 2.0)
+            self.assertTrue(all(r["ratio"] is None and r["ratio_se"] is None for r in rows))
+            ag = an.agreement(rows)
+            self.assertEqual(ag["measure"], "difference")
+            self.assertIsNone(ag["ratio"])
+            self.assertAlmostEqual(ag["difference"], 0.1 - th[0])
+            self.assertAlmostEqual(ag["difference_se"], 0.02 / math.sqrt(10))
+            c = an.combine_agreement(ag)
+            self.assertEqual(c["measure"], "difference")
+            self.assertIsNone(c["R"])
+            self.assertAlmostEqual(c["D_se_md"], 0.02 / math.sqrt(10))
+        # a theory at 0.05 on 6 shells and ~0 on 4: the ratio over the 6 (a majority)
+        th = np.where(np.arange(10) < 6, 0.05, 0.001)
+        ag = an.agreement(an.compare_shells(k, np.full(10, 0.1), np.full(10, 0.02), k, th, 2.0, 2.0))
+        self.assertEqual((ag["measure"], ag["n_ratio_shells"]), ("ratio", 6))
+        self.assertAlmostEqual(ag["ratio"], 2.0)
 
     def test_stage_error_is_an_input_error(self):
         with tempfile.TemporaryDirectory() as d:

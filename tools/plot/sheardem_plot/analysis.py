@@ -116,3 +116,104 @@ def velocity_profile(y, cx, rate, L, nbins=16):
             "slope": slope, "slope_se": slope_se, "intercept": float(beta[0]), "r2": r2,
             "chi2_per_dof": chi2, "rate": float(rate),
             "slope_rel_dev": (slope - rate) / rate if rate else float("nan")}
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 3: the agreement number of MD against a theory map (issue 12 item 3, docs/plots.md)
+
+A_FLOOR = 0.03  # |A_theory| below this on a shell: a ratio there is meaningless (no division)
+
+
+def compare_shells(md_k, md_A, md_se, th_k, th_A, k_max, valid_limit=None, md_shell=None, a_floor=A_FLOOR):
+    """MD shells (the stage's A_j +- se) against a theory construction's shells (interpolated
+    linearly in k, inside the theory's shell range and k <= k_max). Per shell: A_MD, se, A_th, the
+    difference A_MD - A_th (se: the MD se), the ratio A_MD / A_th with se / |A_th| only where
+    |A_th| >= a_floor (else None: never divided by ~0), the sign agreement, whether the MD shell is
+    resolved at 2 se and whether the theory is valid there (k < valid_limit)."""
+    th_k = np.asarray(th_k, float)
+    th_A = np.asarray(th_A, float)
+    okt = np.isfinite(th_A)
+    rows = []
+    for i, (k, A, se) in enumerate(zip(md_k, md_A, md_se)):
+        if not (np.isfinite(A) and np.isfinite(se) and se > 0) or not okt.any():
+            continue
+        if k < th_k[okt].min() - 1e-12 or k > min(th_k[okt].max(), k_max) + 1e-12:
+            continue
+        At = float(np.interp(k, th_k[okt], th_A[okt]))
+        big = abs(At) >= a_floor
+        rows.append({"shell": int(md_shell[i]) if md_shell is not None else i + 1, "k": float(k),
+                     "md_A": float(A), "md_A_se": float(se), "theory_A": At,
+                     "difference": float(A) - At, "difference_se": float(se),
+                     "ratio": float(A) / At if big else None, "ratio_se": float(se) / abs(At) if big else None,
+                     "md_resolved_2se": bool(abs(A) > 2 * se),
+                     "sign_agrees": bool(np.sign(A) == np.sign(At)),
+                     "theory_valid": bool(valid_limit is not None and k < valid_limit)})
+    return rows
+
+
+def agreement(rows, a_floor=A_FLOOR):
+    """One agreement number over the valid shells of compare_shells' rows (shells independent,
+    MD errors only). Ratio: the least-squares scale A_MD ~ R A_th over the shells with
+    |A_th| >= a_floor, R = sum(A_th A_MD / se^2) / sum(A_th^2 / se^2), se_R = sum(A_th^2 / se^2)^-1/2;
+    it is THE number ("measure" = "ratio") when at least half the valid shells have |A_th| >=
+    a_floor. Otherwise the theory is ~0 there and a ratio is meaningless: the measure is the
+    weighted mean difference D = sum((A_MD - A_th) / se^2) / sum(1 / se^2), se_D = sum(1/se^2)^-1/2
+    (always computed) and R is None."""
+    use = [r for r in rows if r["theory_valid"]]
+    big = [r for r in use if r["ratio"] is not None]
+    out = {"n_valid_shells": len(use), "n_ratio_shells": len(big), "a_floor": a_floor,
+           "theory_A_max_abs": max((abs(r["theory_A"]) for r in use), default=None),
+           "sign_agrees_valid": int(sum(r["sign_agrees"] for r in use)),
+           "ratio": None, "ratio_se": None, "difference": None, "difference_se": None, "measure": None}
+    if not use:
+        out["note"] = "no valid shell"
+        return out
+    w = np.array([1.0 / r["md_A_se"] ** 2 for r in use])
+    d = np.array([r["difference"] for r in use])
+    out["difference"] = float((w * d).sum() / w.sum())
+    out["difference_se"] = float(1.0 / math.sqrt(w.sum()))
+    if big and 2 * len(big) >= len(use):
+        wt = np.array([r["theory_A"] ** 2 / r["md_A_se"] ** 2 for r in big])
+        out["ratio"] = float(sum(r["theory_A"] * r["md_A"] / r["md_A_se"] ** 2 for r in big) / wt.sum())
+        out["ratio_se"] = float(1.0 / math.sqrt(wt.sum()))
+        out["measure"] = "ratio"
+        out["note"] = f"ratio over {len(big)} of {len(use)} valid shells with |A_theory| >= {a_floor:g}"
+    else:
+        out["measure"] = "difference"
+        out["note"] = (f"theory amplitude ~0 (|A_theory| >= {a_floor:g} on {len(big)} of {len(use)} valid shells, "
+                       f"max {out['theory_A_max_abs']:.2g}): a ratio is meaningless, the agreement number is "
+                       "the difference A_MD - A_theory")
+    return out
+
+
+def _finite(x):
+    return x is not None and np.isfinite(x)
+
+
+def combine_agreement(nominal, seeds=(), band=()):
+    """The agreement number of one construction with its error budget. nominal: agreement() of
+    the MD spectrum against the nominal theory (mu_c = the run's mean, omega block on); seeds:
+    agreement() of each seed's own spectrum against it; band: agreement() of the MD against each
+    band member (mu_c +- 2 SE, omega block off, ...). For the nominal's measure (R or D):
+      value, se_shells (from the spectrum's per-shell A_se: block jackknife or, for a seed ensemble,
+      the seed scatter), se_seeds (std over the seed spectra / sqrt(n), n >= 2), se_md = the larger
+      of the two (both estimate the MD's statistical error), band [min, max] over the members and
+      the nominal, error_total = hypot(se_md, half the band's width). The difference D, its se and
+      band are given whatever the measure."""
+    m = nominal.get("measure")
+    out = {"measure": m, "note": nominal.get("note"), "n_valid_shells": nominal["n_valid_shells"]}
+    for key, name in (("ratio", "R"), ("difference", "D")):
+        v = nominal.get(key)
+        se_sh = nominal.get(key + "_se")
+        sv = [s[key] for s in seeds if _finite(s.get(key))]
+        se_seeds = float(np.std(sv, ddof=1) / math.sqrt(len(sv))) if len(sv) >= 2 else None
+        se_md = max([x for x in (se_sh, se_seeds) if _finite(x)], default=None)
+        bv = [b[key] for b in band if _finite(b.get(key))] + ([v] if _finite(v) else [])
+        rng = [float(min(bv)), float(max(bv))] if bv else None
+        half = 0.5 * (rng[1] - rng[0]) if rng else 0.0
+        out.update({name: v, f"{name}_se_shells": se_sh, f"{name}_se_seeds": se_seeds, f"{name}_se_md": se_md,
+                    f"{name}_band": rng, f"{name}_band_members_missing": sum(1 for b in band if not _finite(b.get(key))),
+                    f"{name}_error_total": math.hypot(se_md, half) if _finite(se_md) else None})
+    out["n_seeds"] = len(seeds)
+    out["n_band_members"] = len(band)
+    return out

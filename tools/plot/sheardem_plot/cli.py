@@ -35,7 +35,12 @@ def build_parser():
 
     p = sub.add_parser("fig3", help="MD E(k) beside theory E_1, E_2 - 1, E_3 - 1/2; per-shell cos 4 theta amplitude of both (the stage estimator) and their ratio")
     p.add_argument("spectrum", metavar="SPECTRUM.h5")
-    p.add_argument("theory", metavar="THEORY.h5")
+    p.add_argument("theory", metavar="THEORY.h5", help="the nominal theory (mu_c from the MD run, omega block on)")
+    p.add_argument("--theory-band", nargs="+", default=[], metavar="THEORY.h5",
+                   help="the theory band: more theory files (scripts/theory-band: mu_c +- 2 SE, JR / GD, omega block "
+                        "on / off); the agreement number gets their spread")
+    p.add_argument("--seeds", nargs="+", default=[], metavar="SPECTRUM.h5",
+                   help="the seeds' own spectra: the agreement number's MD error includes their scatter")
     common(p, "fig3.png")
 
     p = sub.add_parser("fig5", help="velocity profile u_x(y) against gammadot y")
@@ -86,7 +91,7 @@ def main(argv=None):
         elif a.cmd == "fig2":
             v, rc = figures.fig2(a.inputs, a.out, a.n_sigma, a.a_min, a.k_max)
         elif a.cmd == "fig3":
-            v, rc = figures.fig3(a.spectrum, a.theory, a.out)
+            v, rc = figures.fig3(a.spectrum, a.theory, a.out, a.theory_band, a.seeds)
         elif a.cmd == "fig5":
             v, rc = figures.fig5(a.inputs, a.out, a.strains, a.bins)
         elif a.cmd == "fig6":

@@ -311,68 +311,127 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
 # =============================================================================================
 # Fig. 3: MD E(k) beside theory E_1, E_2 - 1, E_3 - 1/2; agreement over angle
 
+CONSTRUCTIONS = ("paper E1", "exact E1", "fluctuation E")
+
+
 def _theory_anisotropies(t, theory_path):
     """The stage's per-shell A of each theory construction in the file (sheardem anisotropy)."""
     out = {"paper E1": stage.anisotropy_of_map(theory_path, "/spectra/E1", "/spectra/kx", "/spectra/ky")}
     if t.exact_E:
-        out["exact E1"] = stage.anisotropy_of_array(t.kx, t.ky, t.exact_E1)
+        out["exact E1"] = (stage.anisotropy_of_map(theory_path, t.exact_E1_map, "/spectra/kx", "/spectra/ky")
+                           if t.exact_E1_map else stage.anisotropy_of_array(t.kx, t.ky, t.exact_E1))
     if t.fluctuation_E:
         out["fluctuation E"] = stage.anisotropy_of_map(theory_path, "/fluctuation/E", "/spectra/kx", "/spectra/ky")
     return out
 
 
-def compare_shells(md_k, md_A, md_se, th_k, th_A, k_max, valid_limit=None, md_shell=None):
-    """MD shells (the stage's A_j +- se) against a theory construction's shells (interpolated
-    linearly in k, inside the theory's shell range and k <= k_max): per shell the ratio
-    A_MD / A_th with its se (MD errors only), the sign agreement and whether the theory is valid
-    there (k < valid_limit); and over the valid shells the least-squares scale factor
-    R = sum(A_th A_MD / se^2) / sum(A_th^2 / se^2), se_R = sum(A_th^2 / se^2)^-1/2."""
-    th_k = np.asarray(th_k, float)
-    th_A = np.asarray(th_A, float)
-    okt = np.isfinite(th_A)
-    rows = []
-    for i, (k, A, se) in enumerate(zip(md_k, md_A, md_se)):
-        if not (np.isfinite(A) and np.isfinite(se) and se > 0) or not okt.any():
-            continue
-        if k < th_k[okt].min() - 1e-12 or k > min(th_k[okt].max(), k_max) + 1e-12:
-            continue
-        At = float(np.interp(k, th_k[okt], th_A[okt]))
-        valid = valid_limit is not None and k < valid_limit
-        rows.append({"shell": int(md_shell[i]) if md_shell is not None else i + 1, "k": float(k),
-                     "md_A": float(A), "md_A_se": float(se), "theory_A": At,
-                     "ratio": A / At if At else float("nan"), "ratio_se": se / abs(At) if At else float("nan"),
-                     "md_resolved_2se": bool(abs(A) > 2 * se),
-                     "sign_agrees": bool(np.sign(A) == np.sign(At)), "theory_valid": bool(valid)})
-    use = [r for r in rows if r["theory_valid"] and r["theory_A"] != 0]
-    if use:
-        w = np.array([r["theory_A"] ** 2 / r["md_A_se"] ** 2 for r in use])
-        R = float(sum(r["theory_A"] * r["md_A"] / r["md_A_se"] ** 2 for r in use) / w.sum())
-        R_se = float(1.0 / math.sqrt(w.sum()))
-    else:
-        R, R_se = float("nan"), float("nan")
-    return rows, {"n_valid_shells": len(use), "ratio": R, "ratio_se": R_se,
-                  "sign_agrees_valid": int(sum(r["sign_agrees"] for r in use))}
+def _valid_limit(name, val, km_th):
+    """Paper E1: below k_exceptional where first order holds; the consistent constructions: all k."""
+    valid = val["k_limit"] if (val["usable"] and name == "paper E1") else (km_th if name != "paper E1" else None)
+    return valid
 
 
-def fig3(spec_path, theory_path, out=None):
+def _member_label(t, path):
+    return {"file": os.path.abspath(path), "closure": t.kinetic, "mu_c": t.mu_c, "mu_c_shift_se": t.mu_c_shift_se,
+            "mu_c_source": t.closure.get("mu_c_source"), "mu_c_se": t.closure.get("mu_c_se"),
+            "omega_block": t.omega_block}
+
+
+def _agreements(t, path, md_list, km_th=None):
+    """For one theory file: per construction, the stage's shell A and agreement() against each
+    MD spectrum in md_list (the main one first)."""
+    km = km_th if km_th is not None else float(min(-t.kx.min(), t.kx.max()))
+    val = an.theory_validity(t.validity)
+    th = _theory_anisotropies(t, path)
+    res = {}
+    for name, r in th.items():
+        valid = _valid_limit(name, val, km)
+        ags = []
+        for s in md_list:
+            a = s.aniso
+            rows = an.compare_shells(a["k"], a["A"], a["A_se"], r["shells"]["k"], r["shells"]["A"], km, valid, a["shell"])
+            ags.append((rows, an.agreement(rows)))
+        res[name] = {"th": r, "valid_limit": valid, "md": ags,
+                     "validity": val["reason"] if name == "paper E1" else "consistent construction (issue 12)"}
+    return res, val
+
+
+def agreement_table(nominal_t, nominal_res, members):
+    """Per construction and closure: combine_agreement of the nominal (the main file for its
+    closure; for another closure the band member with shift 0 and the omega block on) with the
+    seed spectra and that closure's band members. members: [(Theory, res)]. Also one entry per
+    construction over all members ("all closures")."""
+    closures = [nominal_t.kinetic] + sorted({m.kinetic for m, _ in members} - {nominal_t.kinetic})
+    table = []
+    for name in CONSTRUCTIONS:
+        if name not in nominal_res:
+            continue
+        for cl in closures + ["all closures"]:
+            mine = [(m, r) for m, r in members if (cl == "all closures" or m.kinetic == cl) and name in r]
+            if cl == nominal_t.kinetic or cl == "all closures":
+                nom_t, nom = nominal_t, nominal_res[name]
+            else:
+                cand = [(m, r) for m, r in mine if m.mu_c_shift_se == 0 and m.omega_block]
+                if not cand:
+                    continue
+                nom_t, nom = cand[0][0], cand[0][1][name]
+            seeds = [ag for _, ag in nom["md"][1:]]
+            band = [r[name]["md"][0][1] for _, r in mine]
+            c = an.combine_agreement(nom["md"][0][1], seeds, band)
+            c.update({"construction": name, "closure": cl, "nominal": _member_label(nom_t, nom_t.path),
+                      "validity": nom["validity"],
+                      "members": [dict(_member_label(m, m.path), **{k: r[name]["md"][0][1][k] for k in
+                                  ("measure", "ratio", "ratio_se", "difference", "difference_se", "n_valid_shells")})
+                                  for m, r in mine]})
+            table.append(c)
+    return table
+
+
+def _agreement_text(c):
+    """'R = 0.8 ± 0.1 (MD), band [0.6, 1.1]' or the difference, for one table entry."""
+    if c["measure"] is None:
+        return f"no agreement number: {c['note']} ({c['validity']})"
+    key = "R" if c["measure"] == "ratio" else "D"
+    lab = "R = A_MD/A_th" if key == "R" else "D = A_MD - A_th"
+    s = f"{lab} = {pm(c[key], c[key + '_se_md'])} (MD)"
+    if c[key + "_band"] and c["n_band_members"]:
+        b = c[key + "_band"]
+        s += f", band [{b[0]:.3g}, {b[1]:.3g}] over {c['n_band_members']}"
+        if c[key + "_band_members_missing"]:
+            s += f" ({c[key + '_band_members_missing']} without one)"
+    if key == "D":
+        s += f"; |A_th| < {an.A_FLOOR:g}: no ratio"
+    return s
+
+
+def _mu_c_text(t):
+    if t.mu_c is None:
+        return "nominal mu_c: not in the file (option A, or an older theory file)"
+    if t.closure.get("mu_c_source") in (None, "deck"):
+        return f"nominal mu_c = {t.mu_c:.4g} (a deck value, not from the MD run)"
+    return (f"nominal mu_c = {t.mu_c:.4g} = steady sigma_xy/p of the MD run "
+            f"(SE {t.closure.get('mu_c_se', float('nan')):.2g}, shift {t.mu_c_shift_se:+g} SE)")
+
+
+def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     s = h5io.label_spectrum(h5io.Spectrum(spec_path))
+    seeds = [h5io.label_spectrum(h5io.Spectrum(p)) for p in seed_paths]
     t = h5io.Theory(theory_path)
     km_md = float(min(-s.kx.min(), s.kx.max()))
     km_th = float(min(-t.kx.min(), t.kx.max()))
     km = min(km_md, km_th)
-    val = an.theory_validity(t.validity)
-    th = _theory_anisotropies(t, theory_path)
-    a = s.aniso
-    comps = {}
-    for name, r in th.items():
-        valid = val["k_limit"] if (val["usable"] and name == "paper E1") else (km_th if name != "paper E1" else None)
-        rows, summ = compare_shells(a["k"], a["A"], a["A_se"], r["shells"]["k"], r["shells"]["A"], km_th,
-                                    valid, a["shell"])
-        comps[name] = {"shells": rows, "summary": summ, "theory_index_j3": r["index_j3"],
-                       "theory_converged": r["converged"],
-                       "validity": val["reason"] if name == "paper E1" else "consistent construction (issue 12)"}
-    fig = plt.figure(figsize=(15, 7.6))
-    gs = GridSpec(2, 4, figure=fig, height_ratios=[1.15, 1], hspace=0.45, wspace=0.45)
+    res, val = _agreements(t, theory_path, [s] + seeds)
+    th = {n: r["th"] for n, r in res.items()}
+    comps = {n: {"shells": r["md"][0][0], "summary": r["md"][0][1], "theory_index_j3": r["th"]["index_j3"],
+                 "theory_converged": r["th"]["converged"], "validity": r["validity"]} for n, r in res.items()}
+    members = []
+    for p in band_paths:
+        bt = h5io.Theory(p)
+        members.append((bt, _agreements(bt, p, [s])[0]))
+    table = agreement_table(t, res, members)
+
+    fig = plt.figure(figsize=(15, 12.4))
+    gs = GridSpec(3, 4, figure=fig, height_ratios=[1.15, 1.0, 1.0], hspace=0.5, wspace=0.45)
     # (a) MD log10 E: the bins themselves (pcolormesh) with contour lines over them
     ax = fig.add_subplot(gs[0, 0])
     K = np.hypot(*np.meshgrid(s.kx, s.ky, indexing="ij"))
@@ -389,18 +448,30 @@ def fig3(spec_path, theory_path, out=None):
                linewidths=0.4, alpha=0.5)
     fig.colorbar(pc, ax=ax, shrink=0.8, pad=0.03)
     ax.set_title("(a) MD " + r"$\log_{10} E(\mathbf{k})$" + rf", $N = {s.n_particles}$" + "\n"
-                 + _deck_label(s.phi, s.rate), fontsize=9)
+                 + _deck_label(s.phi, s.rate) + (f", {s.n_seeds} seeds" if s.n_seeds else ""), fontsize=9)
     tsx = np.abs(t.kx) <= km + 1e-12
     tsy = np.abs(t.ky) <= km + 1e-12
-    with np.errstate(divide="ignore", invalid="ignore"):
-        logE1 = np.log10(t.E[1])
-    maps = [(1, logE1, r"(b) theory $\log_{10} E_1(\mathbf{k})$", "magma"),
-            (2, t.E[2] - 1.0, r"(c) theory $E_2(\mathbf{k}) - 1$", "RdBu_r"),
-            (3, t.E[3] - 0.5, r"(d) theory $E_3(\mathbf{k}) - 1/2$", "RdBu_r")]
+
+    def log10(M):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.log10(M)
+    kex = t.validity.get("k_exceptional") if t.validity else None
+    maps = [((0, 1), log10(t.E[1]), r"(b) paper $\log_{10} E_1$ (first order, App. C-D)"
+             + ("" if not kex else rf"; valid $k < k^* = {kex:.3g}$" if val["usable"] else "; first order invalid here"),
+             "magma", "E1")]
+    if t.exact_E:
+        maps.append(((0, 2), log10(t.exact_E1), r"(c) exact $\log_{10} E_1$: eigenvectors of "
+                     + (r"$L(\mathbf{k})$" if t.omega_block else r"$L_0 + \epsilon L_1$"), "magma", "exact E1"))
+    if t.fluctuation_E:
+        eq = t.E_equipartition or 1.0
+        maps.append(((0, 3), t.fluctuation_map / eq - 1.0, r"(d) fluctuation $E / (L^2\theta_0) - 1$"
+                     + "\n(linear fluctuating hydrodynamics)", "RdBu_r", "fluctuation E"))
+    maps += [((1, 0), t.E[2] - 1.0, r"(e) paper $E_2(\mathbf{k}) - 1$", "RdBu_r", "E2"),
+             ((1, 1), t.E[3] - 0.5, r"(f) paper $E_3(\mathbf{k}) - 1/2$", "RdBu_r", "E3")]
     th_stats = {}
     map_axes = [ax]
-    for col, (l, M, ttl, cmap) in enumerate(maps, start=1):
-        ax2 = fig.add_subplot(gs[0, col])
+    for (r_, c_), M, ttl, cmap, key in maps:
+        ax2 = fig.add_subplot(gs[r_, c_])
         map_axes.append(ax2)
         Z = M[np.ix_(tsx, tsy)].T
         fin = Z[np.isfinite(Z)]
@@ -410,63 +481,87 @@ def fig3(spec_path, theory_path, out=None):
             v = v if v > 0 else 1.0
             lev = np.linspace(-v, v, 15)
         else:
-            lev = np.linspace(np.percentile(fin, 0.5), np.percentile(fin, 99.5), 15)
+            lev = np.linspace(np.percentile(fin, 0.5), np.percentile(fin, 99.5), 15) if fin.size else np.linspace(0, 1, 15)
         cs2 = ax2.contourf(t.kx[tsx], t.ky[tsy], np.clip(Z, lev[0], lev[-1]), levels=lev, cmap=cmap, extend="both")
         fig.colorbar(cs2, ax=ax2, shrink=0.8, pad=0.03, format="%.2g")
-        ax2.set_title(ttl + "\n" + _deck_label(t.phi0, t.eps), fontsize=9)
-        raw = t.E[l]
-        th_stats[f"E{l}"] = {"min": float(np.nanmin(raw)), "max": float(np.nanmax(raw)),
-                             "finite_fraction_k_ne_0": float(np.isfinite(raw).sum() / (raw.size - 1))}
+        ax2.set_title(ttl + ("\n" + _deck_label(t.phi0, t.eps) if "\n" not in ttl else ""), fontsize=8.5)
+        th_stats[key] = {"min": float(np.nanmin(M)), "max": float(np.nanmax(M)),
+                         "finite_fraction_k_ne_0": float(np.isfinite(M).sum() / (M.size - 1))}
     for ax_ in map_axes:
         ax_.set_xlim(-km, km)
         ax_.set_ylim(-km, km)
         ax_.set_aspect("equal")
         ax_.set_xlabel(KXD)
     ax.set_ylabel(KYD)
-    # (e) the stage's per-shell A_j of the MD and of each theory construction; (f) their ratio
-    ax3 = fig.add_subplot(gs[1, 0:2])
-    ax3.errorbar(a["k"], a["A"], yerr=a["A_se"], fmt="o", ms=4, color="C0", capsize=2,
+    # (g) the stage's per-shell A_j of the MD and of each theory construction
+    ax3 = fig.add_subplot(gs[1, 2:4])
+    ax3.errorbar(s.aniso["k"], s.aniso["A"], yerr=s.aniso["A_se"], fmt="o", ms=4, color="C0", capsize=2,
                  label=rf"MD $A_j$ (index $j \geq 3$: {pm(s.A, s.A_se)})")
     styles = {"paper E1": ("C3", "s-"), "exact E1": ("C2", "^-"), "fluctuation E": ("C4", "d-")}
     for name, r in th.items():
-        c, fmt = styles[name]
+        c, fmt_ = styles[name]
         ok = np.isfinite(r["shells"]["A"])
-        ax3.plot(r["shells"]["k"][ok], r["shells"]["A"][ok], fmt, color=c, ms=3, lw=1, label=f"theory {name}")
-    if t.validity and t.validity.get("k_exceptional"):
-        ax3.axvline(t.validity["k_exceptional"], color="k", ls=":", lw=0.8)
-        ax3.text(t.validity["k_exceptional"], 1.01, r"$k^*$", transform=ax3.get_xaxis_transform(), ha="center", fontsize=8)
+        ax3.plot(r["shells"]["k"][ok], r["shells"]["A"][ok], fmt_, color=c, ms=3, lw=1, label=f"theory {name}")
+    ax3.axhspan(-an.A_FLOOR, an.A_FLOOR, color="0.85", lw=0, zorder=0,
+                label=rf"$|A| < {an.A_FLOOR:g}$: no ratio to such a theory")
+    if kex:
+        ax3.axvline(kex, color="k", ls=":", lw=0.8)
+        ax3.text(kex, 1.01, r"$k^*$", transform=ax3.get_xaxis_transform(), ha="center", fontsize=8)
     ax3.axhline(0, color="k", lw=0.5)
     ax3.set_xscale("log")
     ax3.set_xlim(right=km)
+    ax3.set_yscale("symlog", linthresh=0.1)
     ax3.set_xlabel(KD)
-    ax3.set_ylabel(r"shell anisotropy $A_j$ (sheardem spectrum stage)")
-    ax3.set_title(r"(e) $\cos 4\theta$ amplitude per shell: MD and theory, one estimator", fontsize=9)
+    ax3.set_ylabel(r"shell anisotropy $A_j$ (spectrum stage)")
+    ax3.set_title(r"(g) $\cos 4\theta$ amplitude per shell: MD and theory, one estimator", fontsize=9)
     ax3.legend(loc="best", fontsize=7)
-    ax4 = fig.add_subplot(gs[1, 2:4])
+    # (h) per-shell ratio where the theory is not ~0, with the band of R over the members
+    ax4 = fig.add_subplot(gs[2, 0:2])
+    nominal_rows = {c["construction"]: c for c in table if c["closure"] == t.kinetic}
     for name, cmp_ in comps.items():
-        c, fmt = styles[name]
-        rows = cmp_["shells"]
+        c, fmt_ = styles[name]
+        rows = [r for r in cmp_["shells"] if r["ratio"] is not None]
         if not rows:
             continue
         kk = np.array([r["k"] for r in rows])
         rr = np.array([r["ratio"] for r in rows])
         ee = np.array([r["ratio_se"] for r in rows])
         vv = np.array([r["theory_valid"] for r in rows])
+        tab = nominal_rows.get(name, {})
         if vv.any():
-            ax4.errorbar(kk[vv], rr[vv], yerr=ee[vv], fmt=fmt[0], ms=4, color=c, capsize=2,
-                         label=f"MD / {name}: R = {pm(cmp_['summary']['ratio'], cmp_['summary']['ratio_se'])}")
+            ax4.errorbar(kk[vv], rr[vv], yerr=ee[vv], fmt=fmt_[0], ms=4, color=c, capsize=2,
+                         label=f"MD / {name}: " + (_agreement_text(tab) if tab else ""))
+            if tab.get("R_band") and tab["measure"] == "ratio":
+                ax4.fill_between([kk[vv].min(), kk[vv].max()], *tab["R_band"], color=c, alpha=0.15, lw=0)
         if (~vv).any():
-            ax4.plot(kk[~vv], rr[~vv], fmt[0], ms=4, mfc="none", color=c, alpha=0.5,
-                     label=f"MD / {name}, theory not valid there" )
+            ax4.plot(kk[~vv], rr[~vv], fmt_[0], ms=4, mfc="none", color=c, alpha=0.5,
+                     label=f"MD / {name}, theory not valid there")
     ax4.axhline(1, color="k", lw=0.5)
     ax4.axhline(0, color="k", lw=0.5, ls=":")
     ax4.set_xscale("log")
     ax4.set_yscale("symlog", linthresh=1.0)
     ax4.set_xlabel(KD)
     ax4.set_ylabel(r"$A_j^\mathrm{MD} / A_j^\mathrm{theory}$")
-    ax4.set_title("(f) ratio per shell (MD errors only); R: least-squares scale over the valid shells", fontsize=9)
+    ax4.set_title(rf"(h) ratio per shell where $|A_\mathrm{{th}}| \geq {an.A_FLOOR:g}$ (MD errors); "
+                  "shaded: R over the theory band", fontsize=9)
     if ax4.get_legend_handles_labels()[0]:
-        ax4.legend(loc="best", fontsize=7)
+        ax4.legend(loc="best", fontsize=6.5)
+    else:
+        ax4.text(0.5, 0.5, "no shell with a theory amplitude to divide by", transform=ax4.transAxes, ha="center")
+    # (i) the agreement numbers: per construction and closure
+    ax5 = fig.add_subplot(gs[2, 2:4])
+    ax5.axis("off")
+    lines = [f"(i) agreement number, MD errors: {s.error_note()}"
+             + (f"; + scatter of {len(seeds)} seed spectra" if seeds else ""),
+             f"theory band: {len(members)} files (mu_c +- 2 SE, JR / GD, omega block on / off)" if members
+             else "theory band: none given (--theory-band)",
+             _mu_c_text(t), ""]
+    for c in table:
+        if c["closure"] == "all closures" and not members:
+            continue
+        lines.append(f"{c['construction']}, {c['closure']}: {_agreement_text(c)}")
+    ax5.text(0.0, 1.0, "\n".join(lines), transform=ax5.transAxes, va="top", ha="left", fontsize=7.5, family="monospace",
+             wrap=True)
     png, _ = out_paths(out, spec_path, "fig3.png")
     paper = comps["paper E1"]
     rows = paper["shells"]
@@ -478,16 +573,15 @@ def fig3(spec_path, theory_path, out=None):
              f"{len(rows)} MD shells inside the theory's k d_m <= {km_th:.3g}, {len(resolved)} resolved at 2 se; "
              f"the sign of paper E_1's cos 4 theta amplitude (same stage estimator) agrees on "
              f"{summ['sign_agrees_resolved']} of the resolved ones."]
-    for name, cmp_ in comps.items():
-        sm = cmp_["summary"]
-        if sm["n_valid_shells"]:
-            parts.append(f"MD / {name}: R = {pm(sm['ratio'], sm['ratio_se'])} over {sm['n_valid_shells']} shells "
-                         f"where it is valid (MD errors only), signs agree on {sm['sign_agrees_valid']}.")
-        else:
-            parts.append(f"MD / {name}: no agreement number ({cmp_['validity']}).")
+    for c in table:
+        if c["closure"] == "all closures" and not members:
+            continue
+        parts.append(f"Agreement, {c['construction']} ({c['closure']}): {_agreement_text(c)}.")
     verdict = " ".join(parts) + f" Wrote {png}."
     save(fig, png, {"figure": "fig3", "spectrum": os.path.abspath(spec_path),
-                    "theory": os.path.abspath(theory_path), "k_range": km, "md_k_max": km_md,
+                    "theory": os.path.abspath(theory_path), "theory_band": [os.path.abspath(p) for p in band_paths],
+                    "seed_spectra": [os.path.abspath(p) for p in seed_paths],
+                    "k_range": km, "md_k_max": km_md,
                     "theory_k_max": km_th, "md_box_length": s.box_length, "theory_box_length": t.box_length,
                     "md": {k: v for k, v in s.anisotropy_summary().items()},
                     "md_anisotropy_index": s.A, "md_anisotropy_index_se": s.A_se,
@@ -495,6 +589,7 @@ def fig3(spec_path, theory_path, out=None):
                     "theory_anisotropy": {n: {"k": r["shells"]["k"], "A": r["shells"]["A"], "A_se": r["shells"]["A_se"],
                                               "index_j3": r["index_j3"], "converged": r["converged"]}
                                           for n, r in th.items()},
+                    "a_floor": an.A_FLOOR, "agreement": table,
                     "comparisons": comps, "shells": rows, "summary": summ}, verdict)
     return verdict, 0
 

@@ -336,14 +336,27 @@ class Theory:
             v = f["validity"].attrs if "validity" in f else None
             self.validity = None if v is None else {
                 k: _attr_float(v, k) for k in ("k_exceptional", "P", "max_eps_a") if k in v}
-            # the consistent constructions, when the file has them: (path of the 2D map, or of the
-            # [4][nx][ny] stack and the index of E_1)
-            self.exact_E = "exact/E" in f
+            # the consistent constructions, when the file has them: /exact/E1 (docs/theory.md: one
+            # [ny][nx] map per mode), or an [4][nx][ny] stack /exact/E
+            self.exact_E1_map = "/exact/E1" if "exact/E1" in f else None
+            self.exact_E = self.exact_E1_map is not None or "exact/E" in f
             self.fluctuation_E = "fluctuation/E" in f
             if self.exact_E:
-                self.exact_E1 = f["exact/E"][0]
+                self.exact_E1 = f["exact/E1"][:].T if self.exact_E1_map else f["exact/E"][0]
+            self.fluctuation_map = f["fluctuation/E"][:].T if self.fluctuation_E else None
+            self.E_equipartition = (_attr_float(f["fluctuation"].attrs, "E_equipartition")
+                                    if self.fluctuation_E else None)
+            # the operator of /exact and /fluctuation: full L (omega block on, also older files) or L0 + eps L1
+            ob = None
+            for g in ("exact", "fluctuation"):
+                if g in f and "omega_block" in f[g].attrs:
+                    ob = bool(int(np.asarray(f[g].attrs["omega_block"]).reshape(-1)[0]))
+            self.omega_block = True if ob is None else ob
         if self.dk is None and len(self.kx) > 1:
             self.dk = float(self.kx[1] - self.kx[0])
         self.box_length = 2 * math.pi / self.dk if self.dk else None
         self.phi0 = self.coefficients.get("phi0")
+        self.kinetic = self.closure.get("kinetic")
+        self.mu_c = self.closure.get("mu_c")
+        self.mu_c_shift_se = self.closure.get("mu_c_shift_se", 0.0)
         self.eps = self.coefficients.get("eps")
