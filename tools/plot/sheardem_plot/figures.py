@@ -314,14 +314,29 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
 CONSTRUCTIONS = ("paper E1", "exact E1", "fluctuation E")
 
 
+def _unavailable(M, name):
+    """Why a theory map has no anisotropy (non-finite values at k != 0), or None."""
+    bad = int((~np.isfinite(M)).sum()) - 1  # k = 0 is NaN by layout
+    if bad > 0:
+        why = ("no steady covariance there (a growing mode: L0 + eps L1 without the omega block)"
+               if name == "fluctuation E" else "non-finite values")
+        return f"{name}: {bad} k points without a value, {why}"
+    return None
+
+
 def _theory_anisotropies(t, theory_path):
-    """The stage's per-shell A of each theory construction in the file (sheardem anisotropy)."""
+    """The stage's per-shell A of each theory construction in the file (sheardem anisotropy);
+    {"unavailable": why} for a map with non-finite values at k != 0 (the stage refuses those)."""
     out = {"paper E1": stage.anisotropy_of_map(theory_path, "/spectra/E1", "/spectra/kx", "/spectra/ky")}
     if t.exact_E:
-        out["exact E1"] = (stage.anisotropy_of_map(theory_path, t.exact_E1_map, "/spectra/kx", "/spectra/ky")
-                           if t.exact_E1_map else stage.anisotropy_of_array(t.kx, t.ky, t.exact_E1))
+        why = _unavailable(t.exact_E1, "exact E1")
+        out["exact E1"] = {"unavailable": why} if why else (
+            stage.anisotropy_of_map(theory_path, t.exact_E1_map, "/spectra/kx", "/spectra/ky")
+            if t.exact_E1_map else stage.anisotropy_of_array(t.kx, t.ky, t.exact_E1))
     if t.fluctuation_E:
-        out["fluctuation E"] = stage.anisotropy_of_map(theory_path, "/fluctuation/E", "/spectra/kx", "/spectra/ky")
+        why = _unavailable(t.fluctuation_map, "fluctuation E")
+        out["fluctuation E"] = {"unavailable": why} if why else stage.anisotropy_of_map(
+            theory_path, "/fluctuation/E", "/spectra/kx", "/spectra/ky")
     return out
 
 
@@ -345,6 +360,9 @@ def _agreements(t, path, md_list, km_th=None):
     th = _theory_anisotropies(t, path)
     res = {}
     for name, r in th.items():
+        if "unavailable" in r:
+            res[name] = {"unavailable": r["unavailable"]}
+            continue
         valid = _valid_limit(name, val, km)
         ags = []
         for s in md_list:
@@ -364,10 +382,13 @@ def agreement_table(nominal_t, nominal_res, members):
     closures = [nominal_t.kinetic] + sorted({m.kinetic for m, _ in members} - {nominal_t.kinetic})
     table = []
     for name in CONSTRUCTIONS:
-        if name not in nominal_res:
+        if name not in nominal_res or "unavailable" in nominal_res[name]:
             continue
         for cl in closures + ["all closures"]:
-            mine = [(m, r) for m, r in members if (cl == "all closures" or m.kinetic == cl) and name in r]
+            ofcl = [(m, r) for m, r in members if (cl == "all closures" or m.kinetic == cl) and name in r]
+            mine = [(m, r) for m, r in ofcl if "unavailable" not in r[name]]
+            lost = [dict(_member_label(m, m.path), unavailable=r[name]["unavailable"]) for m, r in ofcl
+                    if "unavailable" in r[name]]
             if cl == nominal_t.kinetic or cl == "all closures":
                 nom_t, nom = nominal_t, nominal_res[name]
             else:
@@ -382,7 +403,9 @@ def agreement_table(nominal_t, nominal_res, members):
                       "validity": nom["validity"],
                       "members": [dict(_member_label(m, m.path), **{k: r[name]["md"][0][1][k] for k in
                                   ("measure", "ratio", "ratio_se", "difference", "difference_se", "n_valid_shells")})
-                                  for m, r in mine]})
+                                  for m, r in mine],
+                      "members_unavailable": lost})
+            c["n_band_members_unavailable"] = len(lost)
             table.append(c)
     return table
 
@@ -399,6 +422,8 @@ def _agreement_text(c):
         s += f", band [{b[0]:.3g}, {b[1]:.3g}] over {c['n_band_members']}"
         if c[key + "_band_members_missing"]:
             s += f" ({c[key + '_band_members_missing']} without one)"
+    if c.get("n_band_members_unavailable"):
+        s += f"; {c['n_band_members_unavailable']} members without this map"
     if key == "D":
         s += f"; |A_th| < {an.A_FLOOR:g}: no ratio"
     return s
@@ -413,6 +438,30 @@ def _mu_c_text(t):
             f"(SE {t.closure.get('mu_c_se', float('nan')):.2g}, shift {t.mu_c_shift_se:+g} SE)")
 
 
+SHORT = {"jenkins_richman": "JR", "garzo_dufty": "GD", "all closures": "JR+GD", None: "?"}
+
+
+def _agreement_line(c):
+    """One compact line of panel (i)."""
+    head = f"{c['construction']:<13s} {SHORT.get(c['closure'], c['closure']):<5s} "
+    if c["measure"] is None:
+        return head + "no number: " + (c["note"] or "") + (" (paper E1 invalid here)" if c["construction"] == "paper E1" else "")
+    key = "R" if c["measure"] == "ratio" else "D"
+    s = head + f"{key} = {pm(c[key], c[key + '_se_md'])}"
+    if c[key + "_band"] and c["n_band_members"]:
+        b = c[key + "_band"]
+        s += f"  band [{b[0]:.3g}, {b[1]:.3g}] ({c['n_band_members']})"
+        if _finite_num(c[key + "_error_total"]):
+            s += f"  total ± {c[key + '_error_total']:.2g}"
+    if c.get("n_band_members_unavailable"):
+        s += f"  {c['n_band_members_unavailable']} w/o map"
+    return s
+
+
+def _finite_num(x):
+    return x is not None and np.isfinite(x)
+
+
 def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     s = h5io.label_spectrum(h5io.Spectrum(spec_path))
     seeds = [h5io.label_spectrum(h5io.Spectrum(p)) for p in seed_paths]
@@ -421,17 +470,19 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     km_th = float(min(-t.kx.min(), t.kx.max()))
     km = min(km_md, km_th)
     res, val = _agreements(t, theory_path, [s] + seeds)
-    th = {n: r["th"] for n, r in res.items()}
+    unavailable = {n: r["unavailable"] for n, r in res.items() if "unavailable" in r}
+    res_ok = {n: r for n, r in res.items() if "unavailable" not in r}
+    th = {n: r["th"] for n, r in res_ok.items()}
     comps = {n: {"shells": r["md"][0][0], "summary": r["md"][0][1], "theory_index_j3": r["th"]["index_j3"],
-                 "theory_converged": r["th"]["converged"], "validity": r["validity"]} for n, r in res.items()}
+                 "theory_converged": r["th"]["converged"], "validity": r["validity"]} for n, r in res_ok.items()}
     members = []
     for p in band_paths:
         bt = h5io.Theory(p)
-        members.append((bt, _agreements(bt, p, [s])[0]))
+        members.append((bt, _agreements(bt, p, [s] + seeds)[0]))
     table = agreement_table(t, res, members)
 
-    fig = plt.figure(figsize=(15, 12.4))
-    gs = GridSpec(3, 4, figure=fig, height_ratios=[1.15, 1.0, 1.0], hspace=0.5, wspace=0.45)
+    fig = plt.figure(figsize=(15, 11.5))
+    gs = GridSpec(3, 4, figure=fig, height_ratios=[1.0, 1.0, 0.9], hspace=0.42, wspace=0.5)
     # (a) MD log10 E: the bins themselves (pcolormesh) with contour lines over them
     ax = fig.add_subplot(gs[0, 0])
     K = np.hypot(*np.meshgrid(s.kx, s.ky, indexing="ij"))
@@ -512,7 +563,9 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     ax3.set_xlim(right=km)
     ax3.set_yscale("symlog", linthresh=0.1)
     ax3.set_xlabel(KD)
-    ax3.set_ylabel(r"shell anisotropy $A_j$ (spectrum stage)")
+    ax3.set_ylabel(r"$A_j$ (spectrum stage)")
+    ax3.yaxis.set_label_position("right")  # the left side is (f)'s colour bar
+    ax3.yaxis.tick_right()
     ax3.set_title(r"(g) $\cos 4\theta$ amplitude per shell: MD and theory, one estimator", fontsize=9)
     ax3.legend(loc="best", fontsize=7)
     # (h) per-shell ratio where the theory is not ~0, with the band of R over the members
@@ -551,17 +604,19 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     # (i) the agreement numbers: per construction and closure
     ax5 = fig.add_subplot(gs[2, 2:4])
     ax5.axis("off")
-    lines = [f"(i) agreement number, MD errors: {s.error_note()}"
-             + (f"; + scatter of {len(seeds)} seed spectra" if seeds else ""),
+    lines = ["(i) agreement number: R = A_MD / A_th (least squares over the valid shells), or",
+             f"    D = A_MD - A_th where |A_th| < {an.A_FLOOR:g}; ± MD error, band over the theory files",
+             f"MD errors: {s.error_note()}" + (f"; scatter of {len(seeds)} seed spectra" if seeds else ""),
              f"theory band: {len(members)} files (mu_c +- 2 SE, JR / GD, omega block on / off)" if members
              else "theory band: none given (--theory-band)",
              _mu_c_text(t), ""]
     for c in table:
         if c["closure"] == "all closures" and not members:
             continue
-        lines.append(f"{c['construction']}, {c['closure']}: {_agreement_text(c)}")
-    ax5.text(0.0, 1.0, "\n".join(lines), transform=ax5.transAxes, va="top", ha="left", fontsize=7.5, family="monospace",
-             wrap=True)
+        lines.append(_agreement_line(c))
+    lines += [f"{n}: no number ({why})" for n, why in unavailable.items()]
+    ax5.text(-0.05, 1.05, "\n".join(lines), transform=ax5.transAxes, va="top", ha="left", fontsize=7,
+             family="monospace")
     png, _ = out_paths(out, spec_path, "fig3.png")
     paper = comps["paper E1"]
     rows = paper["shells"]
@@ -577,6 +632,7 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
         if c["closure"] == "all closures" and not members:
             continue
         parts.append(f"Agreement, {c['construction']} ({c['closure']}): {_agreement_text(c)}.")
+    parts += [f"Agreement, {n}: no number ({why})." for n, why in unavailable.items()]
     verdict = " ".join(parts) + f" Wrote {png}."
     save(fig, png, {"figure": "fig3", "spectrum": os.path.abspath(spec_path),
                     "theory": os.path.abspath(theory_path), "theory_band": [os.path.abspath(p) for p in band_paths],
@@ -589,7 +645,7 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
                     "theory_anisotropy": {n: {"k": r["shells"]["k"], "A": r["shells"]["A"], "A_se": r["shells"]["A_se"],
                                               "index_j3": r["index_j3"], "converged": r["converged"]}
                                           for n, r in th.items()},
-                    "a_floor": an.A_FLOOR, "agreement": table,
+                    "a_floor": an.A_FLOOR, "agreement": table, "theory_maps_unavailable": unavailable,
                     "comparisons": comps, "shells": rows, "summary": summ}, verdict)
     return verdict, 0
 

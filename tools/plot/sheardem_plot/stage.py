@@ -36,7 +36,9 @@ def anisotropy_of_map(path, map_name, kx="/spectra/kx", ky="/spectra/ky"):
     "index_j3": (A, se), "systematic", "cross_check": (A, se), "converged", "map"}."""
     cmd = [binary(), "anisotropy", path, "--map", map_name, "--kx", kx, "--ky", ky]
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        # Kokkos prints an OMP_PROC_BIND advice on stdout when it is unset: keep stdout the JSON
+        env = dict(os.environ, OMP_PROC_BIND=os.environ.get("OMP_PROC_BIND", "false"))
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
     except (OSError, subprocess.TimeoutExpired) as e:
         raise InputError(f"{' '.join(cmd)}: {e}") from None
     if r.returncode != 0:
