@@ -90,6 +90,7 @@ class Section {
     return table_ == nullptr ? nullptr : table_->get(key);
   }
   bool has(std::string_view key) const { return node(key) != nullptr; }
+  bool overridden(std::string_view key) const { return ctx_.overrides.count(path(key)) > 0; }
   std::string path(std::string_view key) const { return fmt::format("{}.{}", name_, key); }
   std::string where(std::string_view key) const { return ctx_.where(path(key), node(key)); }
 
@@ -550,8 +551,11 @@ TheoryParams read_theory(const Section& s, const Params& p) {
   t.contact = s.text("contact", t.contact, {"none", "frictional"});
   t.mu_c = s.real("mu_c", t.mu_c, closed(0, 10));
   t.mu_c_from = s.text("mu_c_from", "");
-  if (s.has("mu_c") && s.has("mu_c_from"))
+  // Both in one place is a contradiction; `--set theory.mu_c_from=...` on a deck with mu_c (every
+  // resolved run deck has one) overrides it, as --set overrides a value.
+  if (s.has("mu_c") && s.has("mu_c_from") && s.overridden("mu_c") == s.overridden("mu_c_from"))
     s.fail("mu_c_from", "contradicts mu_c (give one)", "mu_c = number or mu_c_from = \"<run folder or its timeseries.h5>\"");
+  if (s.overridden("mu_c") && s.has("mu_c_from") && !s.overridden("mu_c_from")) t.mu_c_from.clear();
   t.mu_c_shift_se = s.real("mu_c_shift_se", t.mu_c_shift_se, closed(-5, 5));
   if (s.has("mu_c_shift_se") && t.mu_c_from.empty())
     s.fail("mu_c_shift_se", "needs mu_c_from (the SE is that of the run's friction)", "mu_c_from = \"<run folder>\"");

@@ -209,6 +209,11 @@ TEST(TheoryDeck, MuCFittedFromARunsTimeSeries) {
   const auto back = sheardem::parse_deck(resolved, "<resolved>").theory;
   EXPECT_EQ(back.mu_c_from, dir);
   EXPECT_EQ(back.mu_c_shift_se, -2);
+  // --set theory.mu_c_from on a (resolved) deck with mu_c overrides it
+  const auto over = sheardem::parse_deck("[theory]\ncontact = \"frictional\"\nmu_c = 0.3\n", "<test>",
+                                         {"theory.mu_c_from=\"" + dir + "\""});
+  EXPECT_EQ(over.theory.mu_c_from, dir);
+  EXPECT_DOUBLE_EQ(sheardem::theory::closure_spec(over).mu_c, m.mean);
   try {
     sheardem::parse_deck("[theory]\ncontact = \"frictional\"\nmu_c = 0.3\nmu_c_from = \"x.h5\"\n", "<test>");
     FAIL() << "mu_c with mu_c_from accepted";

@@ -396,7 +396,7 @@ class TheoryFig3(unittest.TestCase):
         # with A = 0.08 and 0.12 give R_s = 0.2, 0.3. The fluctuation E has A = 0.01 (~0): no ratio.
         with tempfile.TemporaryDirectory() as d:
             sp = os.path.join(d, "spectrum.h5")
-            write_spectrum(sp, A=0.1, A_se=0.01, shell_se=np.full(31, 0.02), L=50.0)
+            write_spectrum(sp, A=0.1, A_se=0.01, shell_se=np.full(31, 0.02), L=50.0, attrs={"n_seeds": 2})
             seeds = []
             for i, a_s in enumerate((0.08, 0.12)):
                 seeds.append(os.path.join(d, f"seed{i}.h5"))
@@ -460,6 +460,12 @@ class TheoryFig3(unittest.TestCase):
             self.assertEqual(c["measure"], "difference")
             self.assertIsNone(c["R"])
             self.assertAlmostEqual(c["D_se_md"], 0.02 / math.sqrt(10))
+        # the seed scatter: of the mean for an ensemble spectrum, of one seed for a seed's own
+        seeds = [{"ratio": 0.2, "difference": 0.0}, {"ratio": 0.3, "difference": 0.0}]
+        nom = {"measure": "ratio", "n_valid_shells": 3, "ratio": 0.25, "ratio_se": 0.01}
+        sd = np.std([0.2, 0.3], ddof=1)
+        self.assertAlmostEqual(an.combine_agreement(nom, seeds, main_is_mean=True)["R_se_md"], sd / math.sqrt(2))
+        self.assertAlmostEqual(an.combine_agreement(nom, seeds, main_is_mean=False)["R_se_md"], sd)
         # a theory at 0.05 on 6 shells and ~0 on 4: the ratio over the 6 (a majority)
         th = np.where(np.arange(10) < 6, 0.05, 0.001)
         ag = an.agreement(an.compare_shells(k, np.full(10, 0.1), np.full(10, 0.02), k, th, 2.0, 2.0))

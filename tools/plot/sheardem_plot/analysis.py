@@ -190,13 +190,14 @@ def _finite(x):
     return x is not None and np.isfinite(x)
 
 
-def combine_agreement(nominal, seeds=(), band=()):
+def combine_agreement(nominal, seeds=(), band=(), main_is_mean=True):
     """The agreement number of one construction with its error budget. nominal: agreement() of
     the MD spectrum against the nominal theory (mu_c = the run's mean, omega block on); seeds:
     agreement() of each seed's own spectrum against it; band: agreement() of the MD against each
     band member (mu_c +- 2 SE, omega block off, ...). For the nominal's measure (R or D):
       value, se_shells (from the spectrum's per-shell A_se: block jackknife or, for a seed ensemble,
-      the seed scatter), se_seeds (std over the seed spectra / sqrt(n), n >= 2), se_md = the larger
+      the seed scatter), se_seeds (the std over the seed spectra, n >= 2, / sqrt(n) when the main
+      spectrum is their ensemble mean, main_is_mean; as it is for one seed's spectrum), se_md = the larger
       of the two (both estimate the MD's statistical error), band [min, max] over the members and
       the nominal, error_total = hypot(se_md, half the band's width). The difference D, its se and
       band are given whatever the measure."""
@@ -206,7 +207,8 @@ def combine_agreement(nominal, seeds=(), band=()):
         v = nominal.get(key)
         se_sh = nominal.get(key + "_se")
         sv = [s[key] for s in seeds if _finite(s.get(key))]
-        se_seeds = float(np.std(sv, ddof=1) / math.sqrt(len(sv))) if len(sv) >= 2 else None
+        se_seeds = (float(np.std(sv, ddof=1) / (math.sqrt(len(sv)) if main_is_mean else 1.0))
+                    if len(sv) >= 2 else None)
         se_md = max([x for x in (se_sh, se_seeds) if _finite(x)], default=None)
         bv = [b[key] for b in band if _finite(b.get(key))] + ([v] if _finite(v) else [])
         rng = [float(min(bv)), float(max(bv))] if bv else None
@@ -215,5 +217,6 @@ def combine_agreement(nominal, seeds=(), band=()):
                     f"{name}_band": rng, f"{name}_band_members_missing": sum(1 for b in band if not _finite(b.get(key))),
                     f"{name}_error_total": math.hypot(se_md, half) if _finite(se_md) else None})
     out["n_seeds"] = len(seeds)
+    out["seed_scatter_of"] = ("the seed mean" if main_is_mean else "one seed") if len(seeds) >= 2 else None
     out["n_band_members"] = len(band)
     return out

@@ -374,7 +374,7 @@ def _agreements(t, path, md_list, km_th=None):
     return res, val
 
 
-def agreement_table(nominal_t, nominal_res, members):
+def agreement_table(nominal_t, nominal_res, members, main_is_mean=True):
     """Per construction and closure: combine_agreement of the nominal (the main file for its
     closure; for another closure the band member with shift 0 and the omega block on) with the
     seed spectra and that closure's band members. members: [(Theory, res)]. Also one entry per
@@ -398,7 +398,7 @@ def agreement_table(nominal_t, nominal_res, members):
                 nom_t, nom = cand[0][0], cand[0][1][name]
             seeds = [ag for _, ag in nom["md"][1:]]
             band = [r[name]["md"][0][1] for _, r in mine]
-            c = an.combine_agreement(nom["md"][0][1], seeds, band)
+            c = an.combine_agreement(nom["md"][0][1], seeds, band, main_is_mean)
             c.update({"construction": name, "closure": cl, "nominal": _member_label(nom_t, nom_t.path),
                       "validity": nom["validity"],
                       "members": [dict(_member_label(m, m.path), **{k: r[name]["md"][0][1][k] for k in
@@ -479,7 +479,7 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     for p in band_paths:
         bt = h5io.Theory(p)
         members.append((bt, _agreements(bt, p, [s] + seeds)[0]))
-    table = agreement_table(t, res, members)
+    table = agreement_table(t, res, members, main_is_mean=bool(s.n_seeds))
 
     fig = plt.figure(figsize=(15, 11.5))
     gs = GridSpec(3, 4, figure=fig, height_ratios=[1.0, 1.0, 0.9], hspace=0.42, wspace=0.5)
