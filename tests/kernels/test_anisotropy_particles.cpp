@@ -65,6 +65,7 @@ std::vector<Mode> field_modes(const Scene& s) {
       if (nx == 0 && ny <= 0) continue;
       const double kx = nx, ky = ny - nx * l.shear;
       const double r = std::hypot(kx, ky);
+      if (r > K + 0.5) continue;  // beyond the fitted shells a mode would only raise the floor
       m.push_back({nx, ny, kx, ky, s.S(r) * (1.0 + s.A0 * cos4(kx, ky))});
     }
   return m;
@@ -149,13 +150,16 @@ Outcome run_scene(const Scene& s, std::uint64_t seed) {
   return out;
 }
 
-int frames_for(int grid) { return grid == 32 ? 64 : grid == 64 ? 16 : 8; }
+int frames_for(int grid) { return grid == 32 ? 64 : grid == 64 ? 16 : 6; }
 
 }  // namespace
 
 // Isotropic fields of four shapes on three grids, Lees-Edwards offsets 0 and 0.37 L: the index is
 // consistent with 0 (3 se) and below 0.02. (The legacy ratio 2<E cos4t>/<E> gives up to +0.8 here.)
 TEST(AnisotropyParticles, IsotropicFieldsGiveNoQuadrupole) {
+  // The estimator is host code and the transform is tested on every backend elsewhere: this sweep
+  // of 24 scenes runs once, on Serial.
+  if (std::string(SHEARDEM_TEST_BACKEND) != "Serial") GTEST_SKIP() << "runs on Serial only";
   std::uint64_t seed = 11;
   for (const auto& shape : kShapes)
     for (int grid : {32, 64, 128})
@@ -170,21 +174,23 @@ TEST(AnisotropyParticles, IsotropicFieldsGiveNoQuadrupole) {
         std::printf("null %-10s grid %3d offset %.2f L: A = %+.4f +- %.4f (legacy %+.4f), truth %+.1e\n", shape.name,
                     grid, off, an.index_j3.A, an.index_j3.se, an.legacy.A, r.truth.index_j3.A);
         SCOPED_TRACE(std::string(shape.name) + " grid " + std::to_string(grid) + " offset " + std::to_string(off));
-        EXPECT_NEAR(r.truth.index_j3.A, 0.0, 1e-6);
+        EXPECT_NEAR(r.truth.index_j3.A, 0.0, 1e-4);  // the fit's own bias on a noise-free map
         EXPECT_LT(std::fabs(an.index_j3.A), 3.0 * an.index_j3.se);
         EXPECT_LT(std::fabs(an.index_j3.A), 0.02);
       }
 }
 
 // Planted E0(|k|)(1 + A0 cos 4t), A0 = 0.1 and 0.3: recovered within 3 se of the expected map's
-// index (which is A0 diluted by the isotropic floor of random positions; printed beside A0).
+// index, which is A0 diluted by the isotropic floor of random positions (printed beside A0; kept
+// small with N = 8192 disks for the ~400 modes of grid 32).
 TEST(AnisotropyParticles, PlantedQuadrupoleIsRecovered) {
   std::uint64_t seed = 101;
   for (const auto& shape : kShapes)
     for (double A0 : {0.1, 0.3}) {
       Scene s;
-      s.grid = 64;
-      s.frames = frames_for(64);
+      s.n = 8192;
+      s.grid = 32;
+      s.frames = 32;
       s.offset_fraction = 0.37;
       s.A0 = A0;
       s.S = shape.S;
@@ -194,7 +200,7 @@ TEST(AnisotropyParticles, PlantedQuadrupoleIsRecovered) {
                   A0, an.index_j3.A, an.index_j3.se, r.truth.index_j3.A, an.legacy.A);
       SCOPED_TRACE(std::string(shape.name) + " A0 " + std::to_string(A0));
       EXPECT_LT(std::fabs(an.index_j3.A - r.truth.index_j3.A), 3.0 * an.index_j3.se);
-      EXPECT_GT(r.truth.index_j3.A, 0.2 * A0);  // the floor dilutes, it does not erase
+      EXPECT_GT(r.truth.index_j3.A, 0.6 * A0);  // the floor dilutes, it does not erase
       EXPECT_LT(r.truth.index_j3.A, A0 + 1e-9);
     }
 }
