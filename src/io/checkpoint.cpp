@@ -51,6 +51,7 @@ void validate(const Checkpoint& c) {
   check_length(c.spring_x, "spring_x", m, "contact_i");
   check_length(c.spring_y, "spring_y", m, "contact_i");
   for (const auto& [name, v] : c.scalars) check_name(name, "scalar");
+  for (const auto& [name, v] : c.spectrum) check_name(name, "spectrum state");
 }
 
 }  // namespace
@@ -83,6 +84,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         f.write_1d("/contacts/spring_y", c.spring_y);
         f.create_group("/scalars");
         for (const auto& [name, value] : c.scalars) f.write_attr("/scalars", name, value);
+        if (!c.spectrum.empty()) {
+          f.create_group("/spectrum");
+          for (const auto& [name, v] : c.spectrum) f.write_1d("/spectrum/" + name, v);
+        }
       },
       KeepPrevious::yes);
 }
@@ -116,6 +121,9 @@ Checkpoint read_checkpoint_file(const std::string& path) {
   c.spring_y = f.read_1d<double>("/contacts/spring_y", m);
   for (const std::string& name : f.attr_names("/scalars"))
     c.scalars[name] = f.read_attr<double>("/scalars", name);
+  if (c.format_version >= 2 && f.exists("/spectrum"))
+    for (const std::string& name : f.children("/spectrum"))
+      c.spectrum[name] = f.read_1d<double>("/spectrum/" + name);
   return c;
 }
 

@@ -11,7 +11,8 @@
 namespace sheardem::io {
 
 inline constexpr const char* kCheckpointFormat = "sheardem-checkpoint";
-inline constexpr std::int64_t kCheckpointFormatVersion = 1;
+// 2: /spectrum (the in-situ spectrum's accumulators). Version 1 files are still read (no spectrum).
+inline constexpr std::int64_t kCheckpointFormatVersion = 2;
 
 struct Checkpoint {
   std::int64_t step = 0;
@@ -28,6 +29,9 @@ struct Checkpoint {
   std::vector<double> spring_x, spring_y;  // tangential spring of pair (contact_i, contact_j)
   std::map<std::string, double> scalars;   // shear work, dissipations, ...
   std::string deck;                        // resolved deck text (TOML)
+  // The in-situ spectrum's accumulators and settings (InSituSpectrum::state()), name -> values,
+  // under /spectrum; empty when the run has none (and in version 1 files, which cannot hold it).
+  std::map<std::string, std::vector<double>> spectrum;
   // Written as kCheckpointFormatVersion whatever it holds; read back from the file.
   std::int64_t format_version = kCheckpointFormatVersion;
 

@@ -212,6 +212,23 @@ std::vector<hsize_t> H5File::shape(const std::string& dataset) const {
   return dims;
 }
 
+bool H5File::is_dataset(const std::string& object) const {
+  if (!exists(object)) return false;
+  Handle h = open_object(object);
+  return H5Iget_type(h.get()) == H5I_DATASET;
+}
+
+AttrKind H5File::dataset_kind(const std::string& dataset) const {
+  Handle d = open_dataset(dataset);
+  Handle type(H5Dget_type(d.get()), H5Tclose);
+  switch (H5Tget_class(type.get())) {
+    case H5T_FLOAT: return AttrKind::floating;
+    case H5T_INTEGER: return AttrKind::integer;
+    case H5T_STRING: return AttrKind::string;
+    default: return AttrKind::other;
+  }
+}
+
 // ---- datasets ---------------------------------------------------------------------------------
 
 void H5File::write_dataset(const std::string& dataset, hid_t mem_type, hid_t file_type, int rank,

@@ -67,6 +67,8 @@ class H5File {
   void create_group(const std::string& group);   // with intermediate groups
   std::vector<std::string> children(const std::string& group) const;  // names, sorted
   std::vector<hsize_t> shape(const std::string& dataset) const;
+  bool is_dataset(const std::string& object) const;        // false for a group (or missing)
+  AttrKind dataset_kind(const std::string& dataset) const;  // the stored type's class
 
   // Datasets; T is double, std::int64_t, std::int32_t or std::uint64_t. Stored little-endian
   // IEEE / two's complement, so doubles round-trip bit for bit.

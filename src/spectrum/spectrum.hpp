@@ -3,11 +3,16 @@
 // by the type-1 NUFFT (fast) or the direct sum (exact); SpectrumAccumulator<ExecSpace> turns
 // samples into E(k) = (m n0 / 2) |du(k)|^2 and its reductions and writes them.
 #pragma once
+#include <fmt/format.h>
+
 #include <complex>
+#include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "deck/deck.hpp"
 #include "deck/params.hpp"
 #include "kernels/direct_sum.hpp"
 #include "kernels/spread.hpp"
@@ -199,6 +204,9 @@ class SpectrumAccumulator {
   }
 
   const SpectrumStatistics& statistics() const { return stats_; }
+  // Continue from SpectrumStatistics::state() (a checkpoint): throws std::invalid_argument when
+  // it is of another grid, box, mass or N.
+  void restore(const std::map<std::string, std::vector<double>>& state) { stats_.restore(state); }
   const Transform<ExecSpace>& transform() const { return transform_; }
   std::int64_t samples() const { return stats_.samples(); }
 
@@ -241,10 +249,15 @@ inline Options options_from(const SpectrumParams& p) {
 
 // The deck's [spectrum] during a run: after_step() samples every `every` steps inside the strain
 // window, finish() writes <dir>/<file> if anything was sampled. Does nothing when disabled.
-// (Samples live in memory: a restarted run starts its spectrum afresh.)
+// state() / restore() carry the accumulators through a checkpoint, so a resumed run ends with
+// the spectrum.h5 of the unbroken run (docs/output-format.md, checkpoint /spectrum).
 template <class ExecSpace>
 class InSituSpectrum {
  public:
+  using State = std::map<std::string, std::vector<double>>;
+  // The checkpoint entry holding the settings a state was made with (beside the statistics').
+  static constexpr const char* kSettings = "settings";
+
   InSituSpectrum(const SpectrumParams& p, int n_particles, double L, double mass) : p_(p) {
     if (p.enabled) acc_ = std::make_unique<SpectrumAccumulator<ExecSpace>>(n_particles, L, mass, options_from(p));
   }
@@ -264,7 +277,54 @@ class InSituSpectrum {
   }
   const SpectrumAccumulator<ExecSpace>* accumulator() const { return acc_.get(); }
 
+  // Everything to continue: the statistics' state plus kSettings; empty when disabled.
+  State state() const {
+    if (!acc_) return {};
+    State s = acc_->statistics().state();
+    s[kSettings] = settings(p_);
+    return s;
+  }
+
+  // Continue from a checkpoint's state (`from`: the file, for messages). An empty state with the
+  // spectrum enabled is the caller's business (a version 1 checkpoint cannot hold one). Throws
+  // DeckError naming the [spectrum] key whose value differs from the checkpoint's (a resumed run
+  // never mixes samples of two settings), std::invalid_argument on a malformed state.
+  void restore(const State& s, const std::string& from) {
+    const bool had = !s.empty();
+    if (had != enabled())
+      throw DeckError(fmt::format("restart: spectrum.enabled is {} in the deck but {} in {}: a resumed run "
+                                  "keeps the checkpoint's [spectrum] (set it back, or start a new run in "
+                                  "another --out)",
+                                  enabled(), had, from),
+                      "spectrum.enabled");
+    if (!had) return;
+    const auto it = s.find(kSettings);
+    if (it == s.end() || it->second.size() != settings(p_).size())
+      throw std::invalid_argument("spectrum state in " + from + ": no or malformed '" + kSettings + "'");
+    const std::vector<double> mine = settings(p_), theirs = it->second;
+    const char* names[] = {"grid", "method", "tolerance", "strain_min", "strain_max", "every"};
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      if (mine[i] == theirs[i]) continue;
+      auto show = [&](double v) {
+        return i == 1 ? std::string(v == 0 ? "\"fast\"" : "\"exact\"") : fmt::format("{}", v);
+      };
+      throw DeckError(fmt::format("restart: spectrum.{} is {} in the deck but {} in {}: a resumed run cannot "
+                                  "mix samples of two [spectrum] settings (set it back to {}, or start a new "
+                                  "run in another --out)",
+                                  names[i], show(mine[i]), show(theirs[i]), from, show(theirs[i])),
+                      std::string("spectrum.") + names[i]);
+    }
+    acc_->restore(s);
+  }
+
  private:
+  // grid, method (0 fast, 1 exact), tolerance, strain_min, strain_max, every: the keys that decide
+  // which samples are taken and how (file only names the output).
+  static std::vector<double> settings(const SpectrumParams& p) {
+    return {double(p.grid), p.method == "exact" ? 1.0 : 0.0, p.tolerance, p.strain_min, p.strain_max,
+            double(p.every)};
+  }
+
   SpectrumParams p_;
   std::unique_ptr<SpectrumAccumulator<ExecSpace>> acc_;
 };

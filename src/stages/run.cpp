@@ -48,16 +48,21 @@ class Runner {
 
   int run() {
     std::filesystem::create_directories(dir_);
-    io::write_text_atomically(dir_ + "/deck.resolved.toml", deck_);
     const auto t0 = Clock::now();
+    if (opt_.restart) {  // before deck.resolved.toml: a refused restart leaves the folder as it was
+      const io::Checkpoint c = io::read_checkpoint(dir_ + "/checkpoint.h5");
+      restore_checkpoint(sim_, c);
+      restore_spectrum(c);
+    }
+    io::write_text_atomically(dir_ + "/deck.resolved.toml", deck_);
     if (opt_.restart) {
-      restore_checkpoint(sim_, io::read_checkpoint(dir_ + "/checkpoint.h5"));
       const std::string ts = dir_ + "/timeseries.h5";
       if (std::filesystem::exists(ts)) {
         const io::TimeSeries old = io::read_timeseries(ts);
         keep_rows_up_to(old, double(sim_.step_count()));
       }
-      fmt::print("restart: step {} strain {:.6g} from {}/checkpoint.h5\n", sim_.step_count(), sim_.strain(), dir_);
+      fmt::print("restart: step {} strain {:.6g} from {}/checkpoint.h5{}\n", sim_.step_count(), sim_.strain(), dir_,
+                 spectrum_.enabled() ? fmt::format(", in-situ spectrum at {} samples", spectrum_.samples()) : "");
     } else {
       sim_.initialize();
       fmt::print("initial state: N = {}, L = {:.6g}, phi = {}, relaxed in {} steepest-descent steps\n",
@@ -95,6 +100,7 @@ class Runner {
         last_progress = Clock::now();
         progress(first, loop_start);
       }
+      if (s == opt_.abandon_after_step) return 137;  // as if killed here (tests)
     }
     const double wall = std::chrono::duration<double>(Clock::now() - loop_start).count();
     if (const auto f = spectrum_.finish(dir_, deck_); !f.empty())
@@ -118,6 +124,22 @@ class Runner {
     }
   }
 
+  // The in-situ spectrum from the checkpoint: its samples so far, or (version 1 checkpoints,
+  // which cannot hold them) afresh from here, said on stderr.
+  void restore_spectrum(const io::Checkpoint& c) {
+    const std::string from = dir_ + "/checkpoint.h5";
+    if (c.format_version < 2) {
+      if (spectrum_.enabled())
+        std::fprintf(stderr,
+                     "sheardem: warning: %s is a version %lld checkpoint, which holds no in-situ spectrum: the "
+                     "spectrum restarts at step %lld (strain %.6g); %s/%s will hold only the samples from here on\n",
+                     from.c_str(), (long long)c.format_version, (long long)c.step, c.strain, dir_.c_str(),
+                     p_.spectrum.file.c_str());
+      return;
+    }
+    spectrum_.restore(c.spectrum, from);
+  }
+
   void record_row() {
     const Totals t = sim_.totals();
     const auto& e = sim_.energy();
@@ -138,7 +160,9 @@ class Runner {
 
   void write_checkpoint() {
     sim_.totals();  // flush the per-particle tallies into the budget (a restart starts from zero)
-    io::write_checkpoint(dir_ + "/checkpoint.h5", make_checkpoint(sim_, deck_));
+    io::Checkpoint c = make_checkpoint(sim_, deck_);
+    c.spectrum = spectrum_.state();  // this step's sample included (the loop samples before)
+    io::write_checkpoint(dir_ + "/checkpoint.h5", c);
     io::write_timeseries(dir_ + "/timeseries.h5", series_);
     spectrum_.finish(dir_, deck_);  // the spectrum so far (atomic), so a kill loses one interval at most
     sim_.request_rebuild();  // the restarted run rebuilds here too: identical trajectories

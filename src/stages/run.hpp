@@ -11,6 +11,9 @@ struct RunOptions {
   std::string out_dir;  // overrides output.dir when not empty
   bool restart = false; // continue from <out>/checkpoint.h5
   bool quiet = false;   // no progress line
+  // Tests only (no command-line flag): after this step, return at once as a kill -9 would leave
+  // the folder -- no final outputs, no run.complete; run_simulation then returns 137. < 0: off.
+  std::int64_t abandon_after_step = -1;
 };
 
 // Returns the process exit status (0 ok). Throws DeckError / SimulationError / runtime_error.
