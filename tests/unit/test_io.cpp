@@ -146,6 +146,9 @@ Checkpoint make_checkpoint(std::size_t n, std::size_t m, std::int64_t step) {
   c.scalars["dissipation_tangential"] = std::numeric_limits<double>::denorm_min();
   c.scalars["step_marker"] = static_cast<double>(step);
   c.deck = "[run]\ndt = 0.004\n";
+  c.spectrum["blocks"] = tricky(3 * n + 1, 13);  // any lengths, empty ones too
+  c.spectrum["settings"] = tricky(6, 14);
+  c.spectrum["ky_shift_sum"] = {};
   return c;
 }
 
@@ -170,6 +173,8 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   ASSERT_EQ(a.scalars.size(), b.scalars.size());
   for (const auto& [name, v] : a.scalars) EXPECT_EQ(bits(v), bits(b.scalars.at(name))) << name;
   EXPECT_EQ(a.deck, b.deck);
+  ASSERT_EQ(a.spectrum.size(), b.spectrum.size());
+  for (const auto& [name, v] : a.spectrum) EXPECT_TRUE(same_bits(v, b.spectrum.at(name))) << name;
   EXPECT_EQ(b.format_version, kCheckpointFormatVersion);
 }
 
@@ -439,6 +444,17 @@ TEST_F(IoTest, CheckpointRoundTripBitExact) {
   const Checkpoint empty = make_checkpoint(0, 0, 0);  // no particles, no contacts
   write_checkpoint(p, empty);
   expect_same(empty, read_checkpoint(p));
+}
+
+TEST_F(IoTest, CheckpointWithoutSpectrumHasNoSpectrumGroup) {
+  const std::string p = path("checkpoint.h5");
+  Checkpoint c = make_checkpoint(4, 2, 5);
+  c.spectrum.clear();
+  write_checkpoint(p, c);
+  EXPECT_FALSE(H5File::open_read(p).exists("/spectrum"));
+  EXPECT_TRUE(read_checkpoint(p).spectrum.empty());
+  c.spectrum["a/b"] = {1.0};
+  EXPECT_NE(error_of([&] { write_checkpoint(p, c); }).find("spectrum state name 'a/b'"), std::string::npos);
 }
 
 TEST_F(IoTest, CheckpointKeepsThePreviousOne) {

@@ -1,0 +1,145 @@
+// Compare two HDF5 files object by object with the io layer: the same groups, datasets (shape,
+// class, every value) and attributes (kind, every value). Floats equal bit for bit when
+// rel_tol = 0, else within rel_tol relative (NaN equals NaN). Returns the differences, one line
+// each (empty: equal), and counts what it compared.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "io/hdf5_file.hpp"
+
+namespace sheardem::test {
+
+struct H5Comparison {
+  std::vector<std::string> differences;
+  int datasets = 0, attributes = 0;
+  std::size_t values = 0;
+  bool equal() const { return differences.empty(); }
+  std::string report() const {
+    std::string s;
+    for (const auto& d : differences) s += d + "\n";
+    return s;
+  }
+};
+
+namespace detail {
+
+inline bool same_double(double a, double b, double rel_tol) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  if (rel_tol == 0) return std::memcmp(&a, &b, sizeof a) == 0;  // bit for bit (+0 != -0)
+  return std::abs(a - b) <= rel_tol * std::max(std::abs(a), std::abs(b));
+}
+
+inline std::string path_of(const std::string& group, const std::string& name) {
+  return group == "/" ? "/" + name : group + "/" + name;
+}
+
+template <class T>
+std::vector<T> read_any(const io::H5File& f, const std::string& d, const std::vector<hsize_t>& shape) {
+  if (shape.size() == 1) return f.read_1d<T>(d);
+  return f.read_2d<T>(d, shape[0], shape[1]);
+}
+
+inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::string& obj, double tol,
+                          H5Comparison& out) {
+  const auto na = a.attr_names(obj), nb = b.attr_names(obj);
+  if (na != nb) {
+    out.differences.push_back(obj + ": different attribute names");
+    return;
+  }
+  for (const auto& n : na) {
+    ++out.attributes;
+    const std::string where = obj + "@" + n;
+    const auto ka = a.attr_kind(obj, n), kb = b.attr_kind(obj, n);
+    if (ka != kb) {
+      out.differences.push_back(where + ": different kinds");
+    } else if (ka == io::AttrKind::floating) {
+      const double x = a.read_attr<double>(obj, n), y = b.read_attr<double>(obj, n);
+      if (!same_double(x, y, tol)) out.differences.push_back(where + ": " + std::to_string(x) + " != " + std::to_string(y));
+    } else if (ka == io::AttrKind::integer) {
+      if (a.read_attr<std::int64_t>(obj, n) != b.read_attr<std::int64_t>(obj, n))
+        out.differences.push_back(where + ": integers differ");
+    } else if (ka == io::AttrKind::string) {
+      if (a.read_string_attr(obj, n) != b.read_string_attr(obj, n)) out.differences.push_back(where + ": strings differ");
+    } else {
+      out.differences.push_back(where + ": attribute of a kind this comparison does not read");
+    }
+  }
+}
+
+inline void compare_group(const io::H5File& a, const io::H5File& b, const std::string& group, double tol,
+                          H5Comparison& out) {
+  compare_attrs(a, b, group, tol, out);
+  const auto ca = a.children(group), cb = b.children(group);
+  if (ca != cb) {
+    std::string la, lb;
+    for (const auto& c : ca) la += " " + c;
+    for (const auto& c : cb) lb += " " + c;
+    out.differences.push_back(group + ": children differ:" + la + " vs" + lb);
+    return;
+  }
+  for (const auto& c : ca) {
+    const std::string p = path_of(group, c);
+    const bool da = a.is_dataset(p), db = b.is_dataset(p);
+    if (da != db) {
+      out.differences.push_back(p + ": a dataset in one file, a group in the other");
+      continue;
+    }
+    if (!da) {
+      compare_group(a, b, p, tol, out);
+      continue;
+    }
+    ++out.datasets;
+    compare_attrs(a, b, p, tol, out);
+    const auto sa = a.shape(p), sb = b.shape(p);
+    const auto ka = a.dataset_kind(p), kb = b.dataset_kind(p);
+    if (sa != sb || ka != kb) {
+      out.differences.push_back(p + ": different shape or type");
+      continue;
+    }
+    if (sa.empty() || sa.size() > 2) {
+      out.differences.push_back(p + ": rank " + std::to_string(sa.size()) + " not compared");
+      continue;
+    }
+    if (ka == io::AttrKind::floating) {
+      const auto x = read_any<double>(a, p, sa), y = read_any<double>(b, p, sb);
+      out.values += x.size();
+      std::size_t bad = 0, first = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (!same_double(x[i], y[i], tol) && bad++ == 0) first = i;
+      if (bad)
+        out.differences.push_back(p + ": " + std::to_string(bad) + " of " + std::to_string(x.size()) +
+                                  " values differ, first at " + std::to_string(first) + ": " +
+                                  std::to_string(x[first]) + " vs " + std::to_string(y[first]));
+    } else if (ka == io::AttrKind::integer) {
+      std::vector<std::int64_t> x, y;
+      try {
+        x = read_any<std::int64_t>(a, p, sa);
+        y = read_any<std::int64_t>(b, p, sb);
+      } catch (const std::exception&) {  // unsigned
+        const auto ux = read_any<std::uint64_t>(a, p, sa), uy = read_any<std::uint64_t>(b, p, sb);
+        x.assign(ux.begin(), ux.end());
+        y.assign(uy.begin(), uy.end());
+      }
+      out.values += x.size();
+      if (x != y) out.differences.push_back(p + ": integer values differ");
+    } else {
+      out.differences.push_back(p + ": dataset of a type this comparison does not read");
+    }
+  }
+}
+
+}  // namespace detail
+
+inline H5Comparison compare_h5(const std::string& file_a, const std::string& file_b, double rel_tol = 0) {
+  const io::H5File a = io::H5File::open_read(file_a);
+  const io::H5File b = io::H5File::open_read(file_b);
+  H5Comparison out;
+  detail::compare_group(a, b, "/", rel_tol, out);
+  return out;
+}
+
+}  // namespace sheardem::test
