@@ -1,6 +1,7 @@
 // The in-situ spectrum survives a kill and --restart: a resumed run ends with the spectrum.h5 of
 // the unbroken run, every dataset and attribute bit for bit on Serial (within 1e-12 relative on
-// OpenMP, whose NUFFT spreading adds with atomics, so two unbroken runs differ there too).
+// OpenMP, whose NUFFT spreading adds with atomics, so two unbroken runs differ there too; see
+// expect_same_spectrum).
 //
 // Two ways to kill, both with the same deck for every part of the run:
 //  - in process, RunOptions::abandon_after_step: the run returns after that step as a kill -9
@@ -81,8 +82,14 @@ const std::string& whole_run() {
   return dir;
 }
 
+// On OpenMP every value within 1e-12 of its dataset's largest, but the fast path's measured error
+// (|F_fast - F_direct| / |F|, ~1e-8: a difference of two sums, so the atomics' reordering moves
+// it by ~1e-16 / 1e-8 relative) within 1e-6.
 void expect_same_spectrum(const std::string& a, const std::string& b) {
-  const test::H5Comparison c = test::compare_h5(a + "/spectrum.h5", b + "/spectrum.h5", kTol);
+  const test::H5Comparison c =
+      kSerial ? test::compare_h5(a + "/spectrum.h5", b + "/spectrum.h5")
+              : test::compare_h5(a + "/spectrum.h5", b + "/spectrum.h5", kTol,
+                                 {{"/samples/error_estimate", 1e-6}, {"/@error_estimate", 1e-6}});
   EXPECT_TRUE(c.equal()) << c.report();
   EXPECT_GT(c.datasets, 30);
   EXPECT_GT(c.values, 40u * 256u);  // the block maps at least
@@ -150,14 +157,17 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// Serial only: what it adds to the in-process tests (a real process killed, files as the kernel
+// leaves them) does not depend on the backend, and the OpenMP child crawls under ctest's load.
 TEST(RestartSpectrum, KilledWithSigkillThenRestartedEqualsUnbrokenRun) {
+  if (!kSerial) GTEST_SKIP() << "Serial only (see above)";
   const std::string exe = sheardem_exe();
   ASSERT_TRUE(fs::exists(exe)) << exe << " missing: build the sheardem target";
   const std::string base = base_dir("sigkill");
   fs::create_directories(base);
-  // Long enough (12000 steps) that the kill lands long before the end.
+  // Long enough (6000 steps, 200 samples: the block maps merge) that the kill lands long before the end.
   const std::string deck = base + "/deck.toml";
-  std::ofstream(deck) << deck_text("", 12000);
+  std::ofstream(deck) << deck_text("", 6000);
   const std::string whole = base + "/whole", split = base + "/split";
   const std::vector<std::string> common = {exe, "run", deck, "--quiet", "--out"};
   auto args = [&](const std::string& out, bool restart) {
@@ -187,7 +197,7 @@ TEST(RestartSpectrum, KilledWithSigkillThenRestartedEqualsUnbrokenRun) {
   ASSERT_TRUE(WIFSIGNALED(k) && WTERMSIG(k) == SIGKILL) << "the run ended before the kill: " << slurp(base + "/split.log");
   ASSERT_FALSE(fs::exists(split + "/run.complete"));
   const io::Checkpoint c = io::read_checkpoint(split + "/checkpoint.h5");
-  ASSERT_LT(c.step, 12000);
+  ASSERT_LT(c.step, 6000);
   // at most one interval lost: spectrum.h5 on disk has the checkpoint's samples
   // (one interval less if the kill fell between writing checkpoint.h5 and spectrum.h5)
   const std::int64_t at_kill = fs::exists(split + "/spectrum.h5") ? n_samples(split + "/spectrum.h5") : 0;
@@ -198,8 +208,8 @@ TEST(RestartSpectrum, KilledWithSigkillThenRestartedEqualsUnbrokenRun) {
   EXPECT_NE(slurp(base + "/restart.log").find(fmt::format("in-situ spectrum at {} samples", in_checkpoint)),
             std::string::npos)
       << slurp(base + "/restart.log");
-  EXPECT_EQ(n_samples(split + "/spectrum.h5"), 400);
-  std::printf("killed at checkpoint step %lld (%lld samples on disk), resumed to 400 samples\n",
+  EXPECT_EQ(n_samples(split + "/spectrum.h5"), 200);
+  std::printf("killed at checkpoint step %lld (%lld samples on disk), resumed to 200 samples\n",
               (long long)c.step, (long long)at_kill);
   expect_same_spectrum(whole, split);
 }
@@ -236,6 +246,8 @@ TEST(RestartSpectrum, DifferentSpectrumSettingsAreRefused) {
       EXPECT_EQ(e.key(), cs.key);
       EXPECT_NE(std::string(e.what()).find(cs.key), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("cannot mix samples"), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << cs.key << ": refused, but not as a DeckError naming the key: " << e.what();
     }
   }
   {  // spectrum disabled in the deck

@@ -1,11 +1,16 @@
 // Compare two HDF5 files object by object with the io layer: the same groups, datasets (shape,
 // class, every value) and attributes (kind, every value). Floats equal bit for bit when
-// rel_tol = 0, else within rel_tol relative (NaN equals NaN). Returns the differences, one line
-// each (empty: equal), and counts what it compared.
+// rel_tol = 0, else within rel_tol of the dataset's largest magnitude (so round-off residues of
+// values that cancel to ~0 compare by the scale of their dataset; NaN equals NaN); `loose` gives
+// objects ("/samples/error_estimate", "/@error_estimate") a tolerance of their own. Returns the
+// differences, one line each (empty: equal), and counts what it compared.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,10 +32,23 @@ struct H5Comparison {
 
 namespace detail {
 
-inline bool same_double(double a, double b, double rel_tol) {
+using Tolerances = std::map<std::string, double>;
+
+inline bool same_double(double a, double b, double rel_tol, double scale) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   if (rel_tol == 0) return std::memcmp(&a, &b, sizeof a) == 0;  // bit for bit (+0 != -0)
-  return std::abs(a - b) <= rel_tol * std::max(std::abs(a), std::abs(b));
+  return a == b || std::abs(a - b) <= rel_tol * scale;
+}
+
+inline double tolerance_of(const Tolerances& loose, const std::string& object, double tol) {
+  const auto it = loose.find(object);
+  return it == loose.end() ? tol : it->second;
+}
+
+inline std::string g17(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
 }
 
 inline std::string path_of(const std::string& group, const std::string& name) {
@@ -44,7 +62,7 @@ std::vector<T> read_any(const io::H5File& f, const std::string& d, const std::ve
 }
 
 inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::string& obj, double tol,
-                          H5Comparison& out) {
+                          const Tolerances& loose, H5Comparison& out) {
   const auto na = a.attr_names(obj), nb = b.attr_names(obj);
   if (na != nb) {
     out.differences.push_back(obj + ": different attribute names");
@@ -58,7 +76,7 @@ inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::s
       out.differences.push_back(where + ": different kinds");
     } else if (ka == io::AttrKind::floating) {
       const double x = a.read_attr<double>(obj, n), y = b.read_attr<double>(obj, n);
-      if (!same_double(x, y, tol)) out.differences.push_back(where + ": " + std::to_string(x) + " != " + std::to_string(y));
+      if (!same_double(x, y, tolerance_of(loose, where, tol), std::max(std::abs(x), std::abs(y)))) out.differences.push_back(where + ": " + g17(x) + " != " + g17(y));
     } else if (ka == io::AttrKind::integer) {
       if (a.read_attr<std::int64_t>(obj, n) != b.read_attr<std::int64_t>(obj, n))
         out.differences.push_back(where + ": integers differ");
@@ -71,8 +89,8 @@ inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::s
 }
 
 inline void compare_group(const io::H5File& a, const io::H5File& b, const std::string& group, double tol,
-                          H5Comparison& out) {
-  compare_attrs(a, b, group, tol, out);
+                          const Tolerances& loose, H5Comparison& out) {
+  compare_attrs(a, b, group, tol, loose, out);
   const auto ca = a.children(group), cb = b.children(group);
   if (ca != cb) {
     std::string la, lb;
@@ -89,11 +107,11 @@ inline void compare_group(const io::H5File& a, const io::H5File& b, const std::s
       continue;
     }
     if (!da) {
-      compare_group(a, b, p, tol, out);
+      compare_group(a, b, p, tol, loose, out);
       continue;
     }
     ++out.datasets;
-    compare_attrs(a, b, p, tol, out);
+    compare_attrs(a, b, p, tol, loose, out);
     const auto sa = a.shape(p), sb = b.shape(p);
     const auto ka = a.dataset_kind(p), kb = b.dataset_kind(p);
     if (sa != sb || ka != kb) {
@@ -107,13 +125,17 @@ inline void compare_group(const io::H5File& a, const io::H5File& b, const std::s
     if (ka == io::AttrKind::floating) {
       const auto x = read_any<double>(a, p, sa), y = read_any<double>(b, p, sb);
       out.values += x.size();
+      double scale = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::isfinite(x[i]) && std::isfinite(y[i])) scale = std::max({scale, std::abs(x[i]), std::abs(y[i])});
+      const double t = tolerance_of(loose, p, tol);
       std::size_t bad = 0, first = 0;
       for (std::size_t i = 0; i < x.size(); ++i)
-        if (!same_double(x[i], y[i], tol) && bad++ == 0) first = i;
+        if (!same_double(x[i], y[i], t, scale) && bad++ == 0) first = i;
       if (bad)
         out.differences.push_back(p + ": " + std::to_string(bad) + " of " + std::to_string(x.size()) +
                                   " values differ, first at " + std::to_string(first) + ": " +
-                                  std::to_string(x[first]) + " vs " + std::to_string(y[first]));
+                                  g17(x[first]) + " vs " + g17(y[first]));
     } else if (ka == io::AttrKind::integer) {
       std::vector<std::int64_t> x, y;
       try {
@@ -134,11 +156,12 @@ inline void compare_group(const io::H5File& a, const io::H5File& b, const std::s
 
 }  // namespace detail
 
-inline H5Comparison compare_h5(const std::string& file_a, const std::string& file_b, double rel_tol = 0) {
+inline H5Comparison compare_h5(const std::string& file_a, const std::string& file_b, double rel_tol = 0,
+                               const detail::Tolerances& loose = {}) {
   const io::H5File a = io::H5File::open_read(file_a);
   const io::H5File b = io::H5File::open_read(file_b);
   H5Comparison out;
-  detail::compare_group(a, b, "/", rel_tol, out);
+  detail::compare_group(a, b, "/", rel_tol, loose, out);
   return out;
 }
 

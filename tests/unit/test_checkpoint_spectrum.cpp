@@ -35,7 +35,8 @@ void add_sample(SpectrumStatistics& s, int i) {
       const double noise = 1.0 + 0.3 * std::sin(12.9898 * (a + 1) * (i + 1) + 78.233 * (b + 1));
       E[std::size_t(a) * kGrid + b] = noise / (1.0 + k2) * (1.0 + 0.2 * std::cos(4 * std::atan2(ky, kx)));
     }
-  s.add(E, l, 1e-3 * i, offset, 0.01 + 1e-4 * std::sin(i), i % 3 ? 1e-7 * i : -1.0);
+  // error estimates largest early (and some not measured): a resumed maximum must come from the state
+  s.add(E, l, 1e-3 * i, offset, 0.01 + 1e-4 * std::sin(i), i % 3 ? 1e-5 / (1.0 + i) : -1.0);
 }
 
 TEST(CheckpointSpectrum, StateThroughACheckpointFileContinuesBitForBit) {
