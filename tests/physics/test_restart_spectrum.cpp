@@ -194,7 +194,8 @@ TEST(RestartSpectrum, KilledWithSigkillThenRestartedEqualsUnbrokenRun) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   const int k = wait_status(pid);
-  ASSERT_TRUE(WIFSIGNALED(k) && WTERMSIG(k) == SIGKILL) << "the run ended before the kill: " << slurp(base + "/split.log");
+  ASSERT_TRUE(WIFSIGNALED(k) && WTERMSIG(k) == SIGKILL)
+      << "the run ended before the kill: " << slurp(base + "/split.log");
   ASSERT_FALSE(fs::exists(split + "/run.complete"));
   const io::Checkpoint c = io::read_checkpoint(split + "/checkpoint.h5");
   ASSERT_LT(c.step, 6000);

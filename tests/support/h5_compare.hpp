@@ -76,12 +76,14 @@ inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::s
       out.differences.push_back(where + ": different kinds");
     } else if (ka == io::AttrKind::floating) {
       const double x = a.read_attr<double>(obj, n), y = b.read_attr<double>(obj, n);
-      if (!same_double(x, y, tolerance_of(loose, where, tol), std::max(std::abs(x), std::abs(y)))) out.differences.push_back(where + ": " + g17(x) + " != " + g17(y));
+      if (!same_double(x, y, tolerance_of(loose, where, tol), std::max(std::abs(x), std::abs(y))))
+        out.differences.push_back(where + ": " + g17(x) + " != " + g17(y));
     } else if (ka == io::AttrKind::integer) {
       if (a.read_attr<std::int64_t>(obj, n) != b.read_attr<std::int64_t>(obj, n))
         out.differences.push_back(where + ": integers differ");
     } else if (ka == io::AttrKind::string) {
-      if (a.read_string_attr(obj, n) != b.read_string_attr(obj, n)) out.differences.push_back(where + ": strings differ");
+      if (a.read_string_attr(obj, n) != b.read_string_attr(obj, n))
+        out.differences.push_back(where + ": strings differ");
     } else {
       out.differences.push_back(where + ": attribute of a kind this comparison does not read");
     }
