@@ -66,7 +66,7 @@ def read(path):
 def run_info(run):
     deck = tomllib.load(open(os.path.join(run, "deck.resolved.toml"), "rb"))
     return {"phi0": deck["system"]["phi"], "rate": deck["shear"]["rate"], "N": deck["system"]["n_particles"],
-            "dt": deck["run"]["dt"], "seed": deck["system"]["seed"], "L": deck["system"]["box_length"]}
+            "dt": deck["run"]["dt"], "seed": deck["system"]["seed"], "L": deck["system"]["derived"]["box_length"]}
 
 
 def combine(rows):
