@@ -152,6 +152,13 @@ Outcome run_scene(const Scene& s, std::uint64_t seed) {
 
 int frames_for(int grid) { return grid == 32 ? 64 : grid == 64 ? 16 : 6; }
 
+// Under AddressSanitizer (CI's Debug build) the field synthesis is ~20x slower: grid 32 only there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kGrids[] = {32};
+#else
+constexpr int kGrids[] = {32, 64, 128};
+#endif
+
 }  // namespace
 
 // Isotropic fields of four shapes on three grids, Lees-Edwards offsets 0 and 0.37 L: the index is
@@ -162,7 +169,7 @@ TEST(AnisotropyParticles, IsotropicFieldsGiveNoQuadrupole) {
   if (std::string(SHEARDEM_TEST_BACKEND) != "Serial") GTEST_SKIP() << "runs on Serial only";
   std::uint64_t seed = 11;
   for (const auto& shape : kShapes)
-    for (int grid : {32, 64, 128})
+    for (int grid : kGrids)
       for (double off : {0.0, 0.37}) {
         Scene s;
         s.grid = grid;
