@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "spectrum/spectrum.hpp"
+#include "support/views.hpp"
 
 namespace sheardem::spectrum {
 namespace {
@@ -35,14 +36,7 @@ const Shape kShapes[] = {{"flat", [](double) { return 1.0; }},
                          {"k^-1", [](double n) { return 1.0 / n; }},
                          {"k^-2", [](double n) { return 1.0 / (n * n); }}};
 
-template <class E>
-Kokkos::View<double*, typename E::memory_space> to_view(const std::vector<double>& v) {
-  Kokkos::View<double*, typename E::memory_space> d("test", v.size());
-  auto h = Kokkos::create_mirror_view(d);
-  for (std::size_t i = 0; i < v.size(); ++i) h(i) = v[i];
-  Kokkos::deep_copy(d, h);
-  return d;
-}
+using sheardem::test::to_view;
 
 struct Scene {
   int n = 2048, grid = 32, frames = 16;

@@ -11,6 +11,7 @@
 
 #include "io/hdf5_file.hpp"
 #include "spectrum/spectrum.hpp"
+#include "support/views.hpp"
 
 namespace sheardem::spectrum {
 namespace {
@@ -39,14 +40,7 @@ Cloud random_cloud(int n, double L, unsigned seed, double sigma = 1.0) {
   return c;
 }
 
-template <class E>
-Kokkos::View<double*, typename E::memory_space> to_view(const std::vector<double>& v) {
-  Kokkos::View<double*, typename E::memory_space> d("test", v.size());
-  auto h = Kokkos::create_mirror_view(d);
-  for (std::size_t i = 0; i < v.size(); ++i) h(i) = v[i];
-  Kokkos::deep_copy(d, h);
-  return d;
-}
+using sheardem::test::to_view;
 
 template <class E = Exec>
 std::vector<std::complex<double>> transform(const Cloud& c, double offset, int grid, Method m,
