@@ -59,10 +59,7 @@ int run_anisotropy(const AnisotropyArgs& a) {
   o.knot_spacing = a.knot_spacing;
   const auto fit = spectrum::fit_anisotropy(map, o);
   const auto cross = spectrum::equal_radius_index(map, 5);
-  spectrum::FitOptions o07 = o, o14 = o;
-  o07.knot_spacing = 0.7 * a.knot_spacing;
-  o14.knot_spacing = 1.4 * a.knot_spacing;
-  const double h07 = spectrum::fit_anisotropy(map, o07).index_j3.A, h14 = spectrum::fit_anisotropy(map, o14).index_j3.A;
+  const auto ks = spectrum::knot_systematic(map, fit.index_j3.A, o);
   double spacing = 0;
   for (std::size_t i = 1; i < kx.size(); ++i) {
     const double d = std::fabs(kx[i] - kx[i - 1]);
@@ -79,8 +76,7 @@ int run_anisotropy(const AnisotropyArgs& a) {
       "\"converged\": %s}\n",
       a.file.c_str(), a.map.c_str(), num(a.knot_spacing).c_str(), fit.n_bins, shells.c_str(),
       num(fit.index_j1.A).c_str(), num(fit.index_j1.se).c_str(), num(fit.index_j3.A).c_str(),
-      num(fit.index_j3.se).c_str(), num(h07).c_str(), num(h14).c_str(),
-      num(std::max(std::fabs(h07 - fit.index_j3.A), std::fabs(h14 - fit.index_j3.A))).c_str(),
+      num(fit.index_j3.se).c_str(), num(ks.index_h07).c_str(), num(ks.index_h14).c_str(), num(ks.systematic).c_str(),
       num(cross.A).c_str(), num(cross.se).c_str(), fit.converged ? "true" : "false");
   return 0;
 }

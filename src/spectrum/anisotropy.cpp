@@ -323,6 +323,17 @@ AnisotropyFit fit_anisotropy(const LatticeMap& map, const FitOptions& o) {
   return f;
 }
 
+KnotSystematic knot_systematic(const LatticeMap& map, double index, const FitOptions& o) {
+  FitOptions a = o, b = o;
+  a.knot_spacing = 0.7 * o.knot_spacing;
+  b.knot_spacing = 1.4 * o.knot_spacing;
+  KnotSystematic k;
+  k.index_h07 = fit_anisotropy(map, a).index_j3.A;
+  k.index_h14 = fit_anisotropy(map, b).index_j3.A;
+  k.systematic = std::max(std::fabs(k.index_h07 - index), std::fabs(k.index_h14 - index));
+  return k;
+}
+
 Index equal_radius_index(const LatticeMap& map, int first_shell) {
   // groups of equal nominal |n|^2 with at least two distinct cos 4 theta
   std::map<int, std::vector<const LatticeBin*>> groups;

@@ -75,6 +75,13 @@ AnisotropyFit fit_anisotropy(const LatticeMap& map, const FitOptions& o = {});
 // The index over shells >= first of a fit (weights 1 / C_jj).
 Index weighted_index(const AnisotropyFit& f, int first);
 
+// The knot-spacing systematic of the j >= 3 index: refits with h * 0.7 and h * 1.4, and the larger
+// difference to `index` (the index at h).
+struct KnotSystematic {
+  double index_h07 = 0, index_h14 = 0, systematic = 0;
+};
+KnotSystematic knot_systematic(const LatticeMap& map, double index, const FitOptions& o = {});
+
 // Model-free cross-check: bins of equal nominal |n|^2 in shells >= first_shell, groups holding at
 // least two different cos 4 theta: ln E_i = alpha_group + ln(1 + A cos 4 t_i), one A. NaN (and
 // se NaN) when there is no such group.

@@ -155,18 +155,6 @@ std::vector<double> SpectrumStatistics::reduce(const std::vector<double>& E) con
   return r;
 }
 
-namespace {
-
-// The estimators applied to one map, in one vector (for the jackknife):
-// [A_j (J)][index_j1][index_j3][legacy per shell (S)][legacy index]
-struct Estimates {
-  AnisotropyFit fit;
-  LatticeMap bins;
-  std::vector<double> legacy_shell;
-  double legacy = 0;
-};
-
-}  // namespace
 
 SpectrumSummary SpectrumStatistics::summary() const {
   SpectrumSummary out;
@@ -220,9 +208,8 @@ SpectrumSummary SpectrumStatistics::summary() const {
   AnisotropyFit fit;
   LatticeMap bins;
   const std::vector<double> central = estimates(out.map, &fit, &bins);
-  const std::size_t G2 = out.map.size(), R = central.size() - G2;
+  const std::size_t G2 = out.map.size();
   const std::size_t red_size = std::size_t(S) * (1 + 2 * H) + 4 * std::size_t(na);
-  (void)R;
 
   // tau_int of the linearised index over the fine blocks (full ones)
   ErrorSummary& err = out.errors;
@@ -303,12 +290,10 @@ SpectrumSummary SpectrumStatistics::summary() const {
   an.n_bins = fit.n_bins;
   an.iterations = fit.iterations;
   an.converged = fit.converged;
-  FitOptions o;
-  o.knot_spacing = 0.7;
-  an.index_j3_h07 = fit_anisotropy(bins, o).index_j3.A;
-  o.knot_spacing = 1.4;
-  an.index_j3_h14 = fit_anisotropy(bins, o).index_j3.A;
-  an.systematic = std::max(std::fabs(an.index_j3_h07 - an.index_j3.A), std::fabs(an.index_j3_h14 - an.index_j3.A));
+  const KnotSystematic ks = knot_systematic(bins, fit.index_j3.A);
+  an.index_j3_h07 = ks.index_h07;
+  an.index_j3_h14 = ks.index_h14;
+  an.systematic = ks.systematic;
   an.cross_check = equal_radius_index(bins, 5);
   return out;
 }
