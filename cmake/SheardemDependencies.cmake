@@ -74,6 +74,18 @@ sheardem_dependency(BENCHMARK "benchmarks" OFF)
 find_package(benchmark CONFIG QUIET)
 sheardem_dependency_result(BENCHMARK benchmark_FOUND libbenchmark-dev "benchmarks")
 
+# MPI (sweeps over ranks, docs/scale-out.md): optional; SHEARDEM_MPI=OFF leaves it out even where
+# it is installed (the sanitizer build: Open MPI's own allocations are not ours to leak-check).
+option(SHEARDEM_MPI "Build the MPI sweep scheduler where MPI is found" ON)
+if(SHEARDEM_MPI)
+  sheardem_dependency(MPI "MPI sweeps" OFF)
+  find_package(MPI QUIET COMPONENTS CXX)
+  sheardem_dependency_result(MPI MPI_CXX_FOUND "libopenmpi-dev openmpi-bin" "sweeps over MPI ranks (mpirun / srun)")
+else()
+  set(SHEARDEM_ENABLE_MPI OFF)
+  add_feature_info(MPI SHEARDEM_ENABLE_MPI "sweeps over MPI ranks: left out (SHEARDEM_MPI=OFF)")
+endif()
+
 foreach(_core TOMLPP CLI11 FMT HDF5 FFTW EIGEN)
   if(NOT SHEARDEM_ENABLE_${_core})
     message(FATAL_ERROR "sheardem cannot build without ${_core}")

@@ -18,11 +18,19 @@ file(GLOB SHEARDEM_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/spectrum/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/theory/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
+# sweep/mpi/: the MPI scheduler, only in builds with MPI (SHEARDEM_ENABLE_MPI)
+if(SHEARDEM_ENABLE_MPI)
+  file(GLOB _mpi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/mpi/*.cpp)
+  list(APPEND SHEARDEM_CORE_SOURCES ${_mpi_sources})
+endif()
 add_library(sheardem_core STATIC ${SHEARDEM_CORE_SOURCES})
 target_include_directories(sheardem_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}
                            ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(sheardem_core PUBLIC Kokkos::kokkos sheardem_deck sheardem_io fmt::fmt FFTW3::fftw3 Eigen3::Eigen
                       PRIVATE sheardem_warnings)
+if(SHEARDEM_ENABLE_MPI)
+  target_link_libraries(sheardem_core PUBLIC MPI::MPI_CXX)
+endif()
 
 # CUDA builds compile with nvcc_wrapper; host-only sources (the deck parser, the sweep runner, file
 # I/O: no Kokkos) go to the host compiler alone (`--host-only`), which also keeps toml++ away from
@@ -31,6 +39,7 @@ if(CMAKE_CXX_COMPILER MATCHES "nvcc_wrapper")
   target_compile_options(sheardem_deck PRIVATE --host-only)
   target_compile_options(sheardem_io PRIVATE --host-only)
   file(GLOB _host_only CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
+  # sweep/mpi/ is not host-only: it asks the CUDA runtime for the node's device count
   set_source_files_properties(${_host_only} PROPERTIES COMPILE_OPTIONS --host-only)
 endif()
 

@@ -44,6 +44,11 @@ foreach(_src IN LISTS _unit)
   sheardem_test_env(${_name} Serial)
 endforeach()
 
+# the scale-out test starts 3 MPI ranks at a time: give it the machine's cores
+if(TEST test_sweep_mpi)
+  set_tests_properties(test_sweep_mpi PROPERTIES PROCESSORS ${SHEARDEM_TEST_THREADS} TIMEOUT 900)
+endif()
+
 foreach(_kind kernels physics slow)
   if(_kind STREQUAL "physics")
     set(_label physics)

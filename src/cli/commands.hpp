@@ -4,12 +4,16 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <memory>
 
 namespace sheardem::cli {
 
 struct Command {
   CLI::App* app = nullptr;   // the subcommand, to test whether it was chosen
   std::function<int()> run;  // called with Kokkos initialised; returns the exit status
+  // Optional, called before Kokkos starts (MPI_Init, this rank's device); the handle it returns is
+  // released after Kokkos has finalised (MPI_Finalize).
+  std::function<std::shared_ptr<void>()> before_kokkos;
 };
 
 Command add_spectrum_command(CLI::App& parent);  // src/cli/spectrum_command.cpp

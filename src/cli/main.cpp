@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -75,8 +76,19 @@ int main(int argc, char** argv) {
 
   for (const auto& stage : stages) {
     if (!*stage.app) continue;
-    Kokkos::ScopeGuard guard(argc, argv);
-    return guarded(stage.run);
+    std::shared_ptr<void> session;  // released after Kokkos (MPI_Finalize after Kokkos::finalize)
+    const int rc = guarded([&] {
+      if (stage.before_kokkos) session = stage.before_kokkos();
+      return 0;
+    });
+    if (rc != 0) return rc;
+    int status = 0;
+    {
+      Kokkos::ScopeGuard guard(argc, argv);
+      status = guarded(stage.run);
+    }
+    session.reset();
+    return status;
   }
 
   sheardem::Params params;

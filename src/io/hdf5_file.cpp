@@ -254,6 +254,39 @@ void H5File::write_1d(const std::string& dataset, const std::vector<T>& values) 
   write_dataset(dataset, Type<T>::mem(), Type<T>::file(), 1, dims, values.data());
 }
 
+void H5File::write_strings(const std::string& dataset, const std::vector<std::string>& values) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  std::vector<const char*> text;
+  for (const auto& v : values) text.push_back(v.c_str());
+  const hsize_t dims[1] = {values.size()};
+  write_dataset(dataset, type.get(), type.get(), 1, dims, text.data());
+}
+
+std::vector<std::string> H5File::read_strings(const std::string& dataset) const {
+  Handle d = open_dataset(dataset);
+  Handle space(H5Dget_space(d.get()), H5Sclose);
+  if (!space.valid() || H5Sget_simple_extent_ndims(space.get()) != 1) fail(dataset, "expected a rank-1 dataset");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  Handle stored(H5Dget_type(d.get()), H5Tclose);
+  if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) <= 0)
+    fail(dataset, "expected variable-length strings");
+  Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem.get(), H5T_VARIABLE);
+  H5Tset_cset(mem.get(), H5T_CSET_UTF8);
+  std::vector<char*> text(n, nullptr);
+  if (n > 0 && H5Dread(d.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()) < 0)
+    fail(dataset, "reading the dataset failed");
+  std::vector<std::string> out;
+  for (char* t : text) {
+    out.emplace_back(t ? t : "");
+    H5free_memory(t);
+  }
+  return out;
+}
+
 template <class T>
 void H5File::write_2d(const std::string& dataset, const std::vector<T>& values, std::size_t rows,
                       std::size_t cols) {

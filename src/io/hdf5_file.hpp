@@ -77,6 +77,9 @@ class H5File {
   template <class T>  // row-major rows x cols
   void write_2d(const std::string& dataset, const std::vector<T>& values, std::size_t rows,
                 std::size_t cols);
+  // Variable-length UTF-8 strings, rank 1 (h5py reads them as bytes objects: .asstr()).
+  void write_strings(const std::string& dataset, const std::vector<std::string>& values);
+  std::vector<std::string> read_strings(const std::string& dataset) const;
   // Reads check the stored type (same class and sign, no narrowing) and the shape: rank 1 with
   // `expected` elements when given; rank 2 with exactly rows x cols.
   template <class T>

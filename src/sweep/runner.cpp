@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,6 +28,7 @@
 #include "io/atomic_write.hpp"
 #include "sheardem/config.hpp"
 #include "sweep/ensemble.hpp"
+#include "sweep/session.hpp"
 
 extern char** environ;
 
@@ -62,14 +64,6 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
-int available_cores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
-  const unsigned n = std::thread::hardware_concurrency();
-  return n > 0 ? int(n) : 1;
-}
-
 std::string now_text() {
   const std::time_t t = std::time(nullptr);
   char buf[64];
@@ -79,7 +73,34 @@ std::string now_text() {
   return buf;
 }
 
+// The first line of every start in a run's run.log.
+std::string log_header(const Options& o, const std::vector<std::string>& args, int threads, const std::string& how) {
+  std::error_code ec;
+  const fs::path real = fs::read_symlink(o.executable, ec);  // /proc/self/exe: name the binary too
+  return fmt::format("# sheardem sweep {}: {}OMP_NUM_THREADS={} OMP_PROC_BIND=false {}{}\n", now_text(), how, threads,
+                     fmt::join(args, " "), ec ? "" : fmt::format(" ({} = {})", o.executable, real.string()));
+}
+
 std::string run_deck_path(const Run& r) { return r.dir + "/sweep_point.toml"; }
+
+// A per-run lock (<dir>/.run.lock) around an in-process run: two processes never run one folder
+// (two array tasks of one index, a rank wrongly given up on and the rank its run went to).
+struct RunLock {
+  int fd = -1;
+  explicit RunLock(const Run& r) {
+    fs::create_directories(r.dir);
+    const std::string path = r.dir + "/.run.lock";
+    fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0)
+      throw std::runtime_error(fmt::format("{}: another sheardem is running this run (or the lock cannot be taken: {})",
+                                           path, std::strerror(errno)));
+  }
+  ~RunLock() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+
 
 std::vector<std::string> child_args(const Options& o, const Run& r, bool restart) {
   std::vector<std::string> args = {o.executable, "run", run_deck_path(r), "--out", r.dir, "--quiet"};
@@ -96,11 +117,7 @@ pid_t launch(const Options& o, const Run& r, bool restart, int threads) {
   const std::string log = r.dir + "/run.log";
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", log, std::strerror(errno)));
-  std::error_code ec;
-  const fs::path real = fs::read_symlink(o.executable, ec);  // /proc/self/exe: name the binary too
-  const std::string header =
-      fmt::format("# sheardem sweep {}: OMP_NUM_THREADS={} OMP_PROC_BIND=false {}{}\n", now_text(), threads,
-                  fmt::join(args, " "), ec ? "" : fmt::format(" ({} = {})", o.executable, real.string()));
+  const std::string header = log_header(o, args, threads, "");
   if (::write(fd, header.data(), header.size()) < 0) {
     // the header is a courtesy; the run's own output follows anyway
   }
@@ -168,11 +185,9 @@ bool point_complete(const Plan& plan, std::size_t point) {
   return true;
 }
 
-void say(const std::string& line) {
-  std::fputs(line.c_str(), stdout);
-  std::fputc('\n', stdout);
-  std::fflush(stdout);
-}
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string plural(int n, const char* word) { return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s"); }
 
 }  // namespace
 
@@ -255,7 +270,7 @@ void write_index(const Plan& plan) {
   fs::create_directories(plan.out);
   io::write_hdf5_atomically(plan.out + "/sweep.h5", [&](io::H5File& f) {
     f.write_attr("/", "format", "sheardem-sweep");
-    f.write_attr("/", "format_version", std::int64_t(1));
+    f.write_attr("/", "format_version", std::int64_t(2));
     f.write_attr("/", "writer", std::string("sheardem ") + SHEARDEM_VERSION);
     f.write_attr("/", "parameters", fmt::format("{}", fmt::join(keys, ",")));
     f.write_attr("/", "point_dirs", fmt::format("{}", fmt::join(dirs, ",")));
@@ -266,97 +281,258 @@ void write_index(const Plan& plan) {
     f.write_2d("/points/values", values, np, nk);
     f.write_1d("/points/complete_seeds", complete);
     f.write_1d("/points/ensemble", ensemble);
+    // per run, plan order (point-major, seeds inner): where and how it ran
+    std::vector<std::int64_t> point, seed, done, rank;
+    std::vector<double> wall;
+    std::vector<std::string> dir, host, how;
+    for (const auto& r : plan.runs) {
+      const Where w = read_where(r);
+      point.push_back(std::int64_t(r.point));
+      seed.push_back(std::int64_t(r.seed));
+      done.push_back(exists(r.dir + "/run.complete") ? 1 : 0);
+      rank.push_back(w.rank);
+      wall.push_back(w.how.empty() ? std::nan("") : w.wall_s);
+      dir.push_back(fs::path(r.dir).lexically_relative(plan.out).string());
+      host.push_back(w.host);
+      how.push_back(w.how);
+    }
+    f.write_1d("/runs/point", point);
+    f.write_1d("/runs/seed", seed);
+    f.write_1d("/runs/complete", done);
+    f.write_1d("/runs/rank", rank);
+    f.write_1d("/runs/wall_s", wall);
+    f.write_strings("/runs/dir", dir);
+    f.write_strings("/runs/host", host);
+    f.write_strings("/runs/how", how);
   });
 }
 
-int run_sweep(const Options& o) {
-  const auto t0 = Clock::now();
-  const Plan plan = make_plan(o.deck_path, o.overrides, o.out);
-  const int jobs = o.jobs > 0 ? o.jobs : plan.spec.jobs;
-  const int threads = std::max(1, available_cores() / jobs);
+int available_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  const unsigned n = std::thread::hardware_concurrency();
+  return n > 0 ? int(n) : 1;
+}
 
-  std::vector<State> state;
-  int n_complete = 0, n_resume = 0;
-  for (const auto& r : plan.runs) {
-    state.push_back(run_state(r));  // throws on a stale folder, before anything runs
-    n_complete += state.back() == State::complete;
-    n_resume += state.back() == State::resume;
-  }
-  const int n_runs = int(plan.runs.size());
-  say(fmt::format("sweep: {} point{} x {} seed{} = {} runs ({} complete, {} to resume, {} new); {} at a time, {} "
-                  "OpenMP thread{} each; output in {}/",
-                  plan.points.size(), plan.points.size() == 1 ? "" : "s", plan.seeds.size(),
-                  plan.seeds.size() == 1 ? "" : "s", n_runs, n_complete, n_resume, n_runs - n_complete - n_resume,
-                  jobs, threads, threads == 1 ? "" : "s", plan.out));
-  if (o.dry_run) {
-    for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-      const Run& r = plan.runs[i];
-      say(fmt::format("  {:<40} {:<8} {}", run_label(plan, r), state_name(state[i]),
-                      state[i] == State::complete
-                          ? std::string("(skipped)")
-                          : fmt::format("{}", fmt::join(child_args(o, r, state[i] == State::resume), " "))));
-    }
-    say("sweep: dry run: nothing started, nothing written");
-    return 0;
-  }
+std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof(buf) - 1) != 0) return "?";
+  return buf;
+}
 
-  // One sweep at a time per folder: a second one would start the same runs again.
-  fs::create_directories(plan.out);
-  const std::string lock = plan.out + "/.sweep.lock";
-  const int lock_fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
+void write_where(const Run& r, const Where& w) {
+  io::write_text_atomically(r.dir + "/run.where", fmt::format("how {}\nrank {}\nhost {}\nwall_s {:.3f}\n", w.how,
+                                                              w.rank, w.host, w.wall_s));
+}
+
+Where read_where(const Run& r) {
+  Where w;
+  std::istringstream in(read_file(r.dir + "/run.where"));
+  Where got;
+  bool ok = false;
+  for (std::string name; in >> name;) {
+    if (name == "how") ok = bool(in >> got.how);
+    else if (name == "rank") in >> got.rank;
+    else if (name == "host") in >> got.host;
+    else if (name == "wall_s") in >> got.wall_s;
+    else break;
+  }
+  return ok ? got : w;
+}
+
+int run_in_process(const Options& o, const Run& r, bool restart, int threads, const std::string& how) {
+  if (!o.in_process) throw std::logic_error("sweep: no in-process runner set");
+  RunLock lock(r);
+  io::write_text_atomically(run_deck_path(r), r.resolved);
+  const std::string log = r.dir + "/run.log";
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", log, std::strerror(errno)));
+  std::vector<std::string> args = child_args(o, r, restart);
+  args[0] = "(in process)";
+  const std::string header = log_header(o, args, threads, how + " ");
+  if (::write(fd, header.data(), header.size()) < 0) {
+    // a courtesy line, as for a child
+  }
+  // stdout and stderr of the run into its log, as a child's; restored afterwards
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const int saved_out = ::dup(1), saved_err = ::dup(2);
+  ::dup2(fd, 1);
+  ::dup2(fd, 2);
+  ::close(fd);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a run killed midway leaves its lines so far, as a child's does
+  int status = 1;
+  try {
+    status = o.in_process(r, restart);
+  } catch (const DeckError& e) {
+    std::fprintf(stderr, "sheardem: %s\n", e.what());
+    status = 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sheardem: error: %s\n", e.what());
+    status = 1;
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::dup2(saved_out, 1);
+  ::dup2(saved_err, 2);
+  ::close(saved_out);
+  ::close(saved_err);
+  return status;
+}
+
+// ---- Session ----------------------------------------------------------------------------------
+
+Session::Session(const Options& o) : o_(o), plan_(make_plan(o.deck_path, o.overrides, o.out)) {
+  t0_ = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  for (const auto& r : plan_.runs) {
+    state_.push_back(run_state(r));  // throws on a stale folder, before anything runs
+    n_complete_ += state_.back() == State::complete;
+  }
+  n_todo_ = int(plan_.runs.size()) - n_complete_;
+  ensemble_tried_.assign(plan_.points.size(), false);
+}
+
+Session::~Session() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+void Session::say(const std::string& line) const {
+  std::fputs(line.c_str(), stdout);
+  std::fputc('\n', stdout);
+  std::fflush(stdout);
+}
+
+State Session::refresh(std::size_t run) { return state_[run] = run_state(plan_.runs[run]); }
+
+std::vector<std::size_t> Session::todo() const {
+  std::vector<std::size_t> t;
+  for (std::size_t i = 0; i < plan_.runs.size(); ++i)
+    if (state_[i] != State::complete) t.push_back(i);
+  return t;
+}
+
+void Session::announce(const std::string& how) const {
+  int n_resume = 0;
+  for (State s : state_) n_resume += s == State::resume;
+  const int n_runs = int(plan_.runs.size());
+  say(fmt::format("sweep: {} x {} = {} runs ({} complete, {} to resume, {} new); {}; output in {}/",
+                  plural(int(plan_.points.size()), "point"), plural(int(plan_.seeds.size()), "seed"), n_runs,
+                  n_complete_, n_resume, n_runs - n_complete_ - n_resume, how, plan_.out));
+}
+
+void Session::dry_run_listing() const {
+  for (std::size_t i = 0; i < plan_.runs.size(); ++i) {
+    const Run& r = plan_.runs[i];
+    say(fmt::format("  {:<40} {:<8} {}", run_label(plan_, r), state_name(state_[i]),
+                    state_[i] == State::complete
+                        ? std::string("(skipped)")
+                        : fmt::format("{}", fmt::join(child_args(o_, r, state_[i] == State::resume), " "))));
+  }
+  say("sweep: dry run: nothing started, nothing written");
+}
+
+void Session::lock() {
+  fs::create_directories(plan_.out);
+  const std::string lock = plan_.out + "/.sweep.lock";
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
     throw std::runtime_error(fmt::format("{}: another sheardem sweep is running in {}/ (or the lock cannot be "
                                          "taken: {}); wait for it to finish",
-                                         lock, plan.out, std::strerror(errno)));
-  struct Unlock {
-    int fd;
-    ~Unlock() { ::close(fd); }
-  } unlock{lock_fd};
+                                         lock, plan_.out, std::strerror(errno)));
+}
 
-  write_index(plan);
-  std::vector<bool> ensemble_tried(plan.points.size(), false);
-  int failed = 0, done = 0, succeeded = 0, ensembles = 0, ensemble_failures = 0;
-  auto try_ensemble = [&](std::size_t point) {
-    if (ensemble_tried[point] || !point_complete(plan, point)) return;
-    ensemble_tried[point] = true;
-    try {
-      if (write_point_ensemble(plan, point)) {
-        ++ensembles;
-        if (!o.quiet)
-          say(fmt::format("sweep: ensemble {} over {} seed{}", ensemble_path(plan, point), plan.seeds.size(),
-                          plan.seeds.size() == 1 ? "" : "s"));
-      }
-    } catch (const std::exception& e) {
-      ++ensemble_failures;
-      say(fmt::format("sweep: FAILED ensemble of {}: {}", plan.points[point].name, e.what()));
+void Session::started(std::size_t run, const std::string& where) {
+  ++started_;
+  if (!o_.quiet)
+    say(fmt::format("sweep: start  {:<40} ({}){} [{}/{}]", run_label(plan_, plan_.runs[run]), state_name(state_[run]),
+                    where.empty() ? "" : " " + where, started_, n_todo_));
+}
+
+void Session::try_ensemble(std::size_t point) {
+  if (ensemble_tried_[point] || !point_complete(plan_, point)) return;
+  ensemble_tried_[point] = true;
+  try {
+    if (write_point_ensemble(plan_, point)) {
+      ++ensembles_;
+      if (!o_.quiet)
+        say(fmt::format("sweep: ensemble {} over {}", ensemble_path(plan_, point),
+                        plural(int(plan_.seeds.size()), "seed")));
     }
-  };
+  } catch (const std::exception& e) {
+    ++ensemble_failures_;
+    say(fmt::format("sweep: FAILED ensemble of {}: {}", plan_.points[point].name, e.what()));
+  }
+}
+
+void Session::finished(std::size_t run, bool ok, double wall, const Where& w, const std::string& failure) {
+  const Run& r = plan_.runs[run];
+  ++done_;
+  if (ok) {
+    ++succeeded_;
+    state_[run] = State::complete;
+    write_where(r, w);
+    if (!o_.quiet) say(fmt::format("sweep: done   {:<40} in {:.1f} s [{}/{}]", run_label(plan_, r), wall, done_, n_todo_));
+  } else {
+    ++failed_;
+    say(fmt::format("sweep: FAILED {:<40} after {:.1f} s: {}; see {}/run.log\n{}", run_label(plan_, r), wall, failure,
+                    r.dir, log_tail(r.dir + "/run.log", 3)));
+  }
+  try_ensemble(r.point);
+  write_index(plan_);
+}
+
+void Session::abandoned(std::size_t run, const std::string& why) {
+  ++failed_;
+  say(fmt::format("sweep: FAILED {:<40} {}", run_label(plan_, plan_.runs[run]), why));
+}
+
+int Session::finish() {
+  for (std::size_t p = 0; p < plan_.points.size(); ++p) try_ensemble(p);  // points complete from before
+  write_index(plan_);
+  const double wall = std::chrono::duration<double>(Clock::now().time_since_epoch()).count() - t0_;
+  say(fmt::format("sweep: finished in {:.1f} s: {} done, {} failed, {} already complete, {} written{}; index "
+                  "{}/sweep.h5",
+                  wall, plural(succeeded_, "run"), failed_, n_complete_, plural(ensembles_, "ensemble"),
+                  ensemble_failures_ > 0 ? fmt::format(", {} failed", plural(ensemble_failures_, "ensemble")) : "",
+                  plan_.out));
+  return failed_ + ensemble_failures_ > 0 ? 1 : 0;
+}
+
+// ---- the local scheduler: child processes -------------------------------------------------
+
+namespace {
+
+int run_local(const Options& o) {
+  Session session(o);
+  const int jobs = o.jobs > 0 ? o.jobs : session.plan().spec.jobs;
+  const int threads = o.threads > 0 ? o.threads : std::max(1, available_cores() / jobs);
+  session.announce(fmt::format("{} at a time, {} each", jobs, plural(threads, "OpenMP thread")));
+  if (o.dry_run) {
+    session.dry_run_listing();
+    return 0;
+  }
+  session.lock();
+  write_index(session.plan());
+  const std::string host = host_name();
 
   struct Active {
     std::size_t run;
     Clock::time_point start;
   };
   std::map<pid_t, Active> active;
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < plan.runs.size(); ++i)
-    if (state[i] != State::complete) todo.push_back(i);
+  const std::vector<std::size_t> todo = session.todo();
   std::size_t next = 0;
-  int started = 0;
-  const int n_todo = int(todo.size());
   while (next < todo.size() || !active.empty()) {
     while (int(active.size()) < jobs && next < todo.size()) {
       const std::size_t i = todo[next++];
-      const Run& r = plan.runs[i];
-      ++started;
+      const Run& r = session.plan().runs[i];
       try {
-        const pid_t pid = launch(o, r, state[i] == State::resume, threads);
+        const pid_t pid = launch(o, r, session.state(i) == State::resume, threads);
         active[pid] = Active{i, Clock::now()};
-        if (!o.quiet)
-          say(fmt::format("sweep: start  {:<40} ({}) [{}/{}]", run_label(plan, r), state_name(state[i]), started,
-                          n_todo));
+        session.started(i, "");
       } catch (const std::exception& e) {
-        ++failed;
-        say(fmt::format("sweep: FAILED {:<40} not started: {}", run_label(plan, r), e.what()));
+        session.abandoned(i, fmt::format("not started: {}", e.what()));
       }
     }
     if (active.empty()) continue;
@@ -368,35 +544,158 @@ int run_sweep(const Options& o) {
     }
     const auto it = active.find(pid);
     if (it == active.end()) continue;  // not one of ours
-    const Run& r = plan.runs[it->second.run];
-    const double wall = std::chrono::duration<double>(Clock::now() - it->second.start).count();
+    const std::size_t i = it->second.run;
+    const double wall = seconds_since(it->second.start);
     active.erase(it);
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && exists(r.dir + "/run.complete");
-    ++done;
-    if (ok) {
-      ++succeeded;
-      if (!o.quiet) say(fmt::format("sweep: done   {:<40} in {:.1f} s [{}/{}]", run_label(plan, r), wall, done, n_todo));
-    } else {
-      ++failed;
-      say(fmt::format("sweep: FAILED {:<40} after {:.1f} s: {}{}; see {}/run.log\n{}", run_label(plan, r), wall,
-                      exit_text(status),
-                      WIFEXITED(status) && WEXITSTATUS(status) == 0 ? " but no run.complete" : "", r.dir,
-                      log_tail(r.dir + "/run.log", 3)));
-    }
-    try_ensemble(r.point);
-    write_index(plan);
+    const Run& r = session.plan().runs[i];
+    const bool exited0 = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    const bool ok = exited0 && exists(r.dir + "/run.complete");
+    session.finished(i, ok, wall, Where{"local", -1, host, wall},
+                     ok ? "" : exit_text(status) + (exited0 ? " but no run.complete" : ""));
   }
-  for (std::size_t p = 0; p < plan.points.size(); ++p) try_ensemble(p);  // points complete from before
-  write_index(plan);
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  say(fmt::format("sweep: finished in {:.1f} s: {} run{} done, {} failed, {} already complete, {} ensemble{} "
-                  "written{}; index {}/sweep.h5",
-                  wall, succeeded, succeeded == 1 ? "" : "s", failed, n_complete, ensembles, ensembles == 1 ? "" : "s",
-                  ensemble_failures > 0 ? fmt::format(", {} ensemble{} failed", ensemble_failures,
-                                                      ensemble_failures == 1 ? "" : "s")
-                                        : "",
-                  plan.out));
-  return failed + ensemble_failures > 0 ? 1 : 0;
+  return session.finish();
 }
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
+                        std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+int run_one(const Options& o) {
+  Session session(o);
+  const auto n = long(session.plan().runs.size());
+  if (o.run_index < 0 || o.run_index >= n)
+    throw DeckError(fmt::format("--run {}: out of range; allowed: 0 <= I <= {} (the sweep has {} runs: `sheardem sweep "
+                                "{} --dry-run` lists them)",
+                                o.run_index, n - 1, n, o.deck_path),
+                    "");
+  const std::size_t i = std::size_t(o.run_index);
+  const Run& r = session.plan().runs[i];
+  const std::string label = run_label(session.plan(), r);
+  if (o.dry_run) {
+    session.say(fmt::format("sweep: run {} is {} ({})", i, label, state_name(session.state(i))));
+    return 0;
+  }
+  if (session.state(i) == State::complete) {
+    session.say(fmt::format("sweep: run {} {} is complete: nothing to do", i, label));
+    return 0;
+  }
+  session.refresh(i);  // what the folder holds now
+  const int threads = o.threads > 0 ? o.threads : available_cores();
+  session.started(i, fmt::format("in this process ({})", plural(threads, "thread")));
+  const auto t = Clock::now();
+  const int status = run_in_process(o, r, session.state(i) == State::resume, threads, "--run");
+  const double wall = seconds_since(t);
+  const bool ok = status == 0 && exists(r.dir + "/run.complete");
+  const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
+  session.finished(i, ok, wall, Where{task ? "task" : "run", -1, host_name(), wall},
+                   ok ? "" : fmt::format("exit status {}", status));
+  // the point's ensemble is written by whichever task completes it last (atomically); the index
+  // by --collect, which sees every task's folder
+  return ok ? 0 : 1;
+}
+
+int collect(const Options& o) {
+  Session session(o);
+  session.announce("collecting: no run started");
+  if (o.dry_run) {
+    session.dry_run_listing();
+    return 0;
+  }
+  session.lock();
+  int missing = 0;
+  for (std::size_t i = 0; i < session.plan().runs.size(); ++i)
+    if (session.state(i) != State::complete) {
+      ++missing;
+      session.say(fmt::format("sweep: not complete: run {} {} ({})", i, run_label(session.plan(), session.plan().runs[i]),
+                              state_name(session.state(i))));
+    }
+  const int rc = session.finish();
+  if (missing > 0)
+    session.say(fmt::format("sweep: {} of {} not complete; run them (`--run I`, or the sweep) and collect again",
+                            plural(missing, "run"), session.plan().runs.size()));
+  return missing > 0 ? 1 : rc;
+}
+
+int emit_slurm(const Options& o) {
+  Session session(o);
+  const Plan& plan = session.plan();
+  const std::size_t n = plan.runs.size();
+  const std::string exe = fs::canonical(o.executable).string();
+  const std::string deck = fs::absolute(o.deck_path).lexically_normal().string();
+  const std::string out = fs::absolute(plan.out).lexically_normal().string();
+  const int threads = o.threads > 0 ? o.threads : 1;
+  std::string sets;
+  for (const auto& s : o.overrides) sets += " --set " + shell_quote(s);
+  std::string text = fmt::format(
+      "#!/bin/bash\n"
+      "# Slurm job array of a sheardem sweep: one array task per (point, seed) run, in-process.\n"
+      "# Written by: sheardem sweep {deck}{sets} --out {out} --emit-slurm ...\n"
+      "# Submit: sbatch THIS_FILE; when every task has ended, collect the ensembles and sweep.h5:\n"
+      "#   sbatch --dependency=afterany:<job id> --wrap '{exe} sweep {deck}{sets} --out {out} --collect'\n"
+      "# A task whose run is complete does nothing; a checkpointed one resumes: resubmitting the\n"
+      "# array (or `--array=I,J`) after a failure or a time limit finishes what is left.\n"
+      "#SBATCH --job-name=sheardem-sweep\n"
+      "#SBATCH --array=0-{last}\n"
+      "#SBATCH --ntasks=1\n"
+      "#SBATCH --cpus-per-task={threads}\n"
+      "#SBATCH --output={out}/slurm-%A_%a.out\n",
+      fmt::arg("deck", shell_quote(deck)), fmt::arg("sets", sets), fmt::arg("out", shell_quote(out)),
+      fmt::arg("exe", shell_quote(exe)), fmt::arg("last", n - 1), fmt::arg("threads", threads));
+  for (const auto& opt : o.slurm_options) text += "#SBATCH " + opt + "\n";
+  text += "#\n# runs (array index: point/seed):\n";
+  for (std::size_t i = 0; i < n; ++i) text += fmt::format("#   {:>4}: {}\n", i, run_label(plan, plan.runs[i]));
+  text += fmt::format(
+      "set -euo pipefail\n"
+      "export OMP_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-{threads}}} OMP_PROC_BIND=false\n"
+      "exec {exe} sweep {deck}{sets} --out {out} --threads-per-run \"$OMP_NUM_THREADS\" --run \"$SLURM_ARRAY_TASK_ID\"\n",
+      fmt::arg("deck", shell_quote(deck)), fmt::arg("sets", sets), fmt::arg("out", shell_quote(out)),
+      fmt::arg("exe", shell_quote(exe)), fmt::arg("threads", threads));
+  io::write_text_atomically(o.emit_slurm, text);
+  ::chmod(o.emit_slurm.c_str(), 0755);
+  session.say(fmt::format("sweep: wrote {}: a Slurm array of {} (0-{}), {} each; then `sheardem sweep ... --collect`",
+                          o.emit_slurm, plural(int(n), "task"), n - 1, plural(threads, "thread")));
+  return 0;
+}
+
+std::shared_ptr<void> before_kokkos(const Options& o) {
+  if (o.run_index >= 0) {  // one run in this process (a Slurm array task) with the threads asked for
+    setenv("KOKKOS_NUM_THREADS", std::to_string(o.threads > 0 ? o.threads : available_cores()).c_str(), 1);
+    setenv("OMP_PROC_BIND", "false", 0);
+    return nullptr;
+  }
+  return mpi_prepare(o);
+}
+
+int run_sweep(const Options& o) {
+  if (!o.emit_slurm.empty()) return emit_slurm(o);
+  if (o.collect) return collect(o);
+  if (o.run_index >= 0) return run_one(o);
+  if (mpi_launched()) return run_sweep_mpi(o);
+  return run_local(o);
+}
+
+#ifndef SHEARDEM_ENABLE_MPI
+// A build without MPI: a launch under mpirun with several ranks is refused (every rank would
+// run the whole sweep); one rank is an ordinary local sweep.
+bool mpi_launched() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS"}) {
+    const char* e = std::getenv(v);
+    if (e != nullptr && std::atoi(e) > 1)
+      throw std::runtime_error(fmt::format("this sheardem was built without MPI ({}={}): run `sheardem sweep` without "
+                                           "mpirun, or build with MPI (Debian: libopenmpi-dev; docs/scale-out.md)",
+                                           v, e));
+  }
+  return false;
+}
+std::shared_ptr<void> mpi_prepare(const Options&) { return nullptr; }
+int run_sweep_mpi(const Options&) { return 1; }
+#endif
 
 }  // namespace sheardem::sweep

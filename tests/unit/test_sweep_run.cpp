@@ -143,7 +143,7 @@ TEST_F(SweepRun, RunsSkipsAndRedoesOnlyTheIncompleteRun) {
   {
     const H5File s = H5File::open_read((out / "sweep.h5").string());
     EXPECT_EQ(s.read_string_attr("/", "format"), "sheardem-sweep");
-    EXPECT_EQ(s.read_attr<std::int64_t>("/", "format_version"), 1);
+    EXPECT_EQ(s.read_attr<std::int64_t>("/", "format_version"), 2);
     EXPECT_EQ(s.read_string_attr("/", "parameters"), "system.phi");
     EXPECT_EQ(s.read_string_attr("/", "point_dirs"), "phi=0.8,phi=0.82");
     EXPECT_EQ(s.read_string_attr("/", "seeds"), "1,2");

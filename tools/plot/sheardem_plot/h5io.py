@@ -16,7 +16,7 @@ import h5py
 import numpy as np
 
 KNOWN_VERSIONS = {"sheardem-snapshot": 1, "sheardem-spectrum": 2, "sheardem-timeseries": 1,
-                  "sheardem-sweep": 1}
+                  "sheardem-sweep": 2}  # sweep v2 adds /runs/*: read as v1
 
 
 class InputError(Exception):
