@@ -23,6 +23,7 @@
 
 #include "io/hdf5_file.hpp"
 #include "sheardem/config.hpp"
+#include "support/cli.hpp"
 #include "support/h5_compare.hpp"
 
 namespace fs = std::filesystem;
@@ -30,31 +31,14 @@ using sheardem::io::H5File;
 
 namespace {
 
-std::string sheardem_exe() {
-  if (const char* e = std::getenv("SHEARDEM_EXE")) return e;
-  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "bin" / "sheardem").string();
-}
+using sheardem::test::count;
+using sheardem::test::read_text;
+using sheardem::test::Result;
+using sheardem::test::sheardem_exe;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Result {
-  int status;
-  std::string output;
-};
-
-// Runs a shell command line with OMP_PROC_BIND=false (and, as root, Open MPI's consent to run as
-// root), its output captured.
+// A shell command line with OMP_PROC_BIND=false and, as root, Open MPI's consent to run as root.
 Result shell(const fs::path& dir, const std::string& cmd) {
-  const fs::path log = dir / "cmd.out";
-  const std::string line = "OMP_PROC_BIND=false OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + cmd +
-                           " > '" + log.string() + "' 2>&1";
-  const int rc = std::system(line.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read(log)};
+  return sheardem::test::shell(dir, "OMP_PROC_BIND=false OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + cmd);
 }
 
 // The example sweep of the issue, shortened: N = 256, phi 0.80 and 0.84 x seeds 1, 2.
@@ -175,10 +159,8 @@ TEST_F(SweepScaleOut, KilledWorkerHasItsRunRequeued) {
   const H5File f = H5File::open_read((out / "sweep.h5").string());
   EXPECT_EQ(f.read_1d<std::int64_t>("/runs/complete", 4), (std::vector<std::int64_t>{1, 1, 1, 1}));
   // two starts in the killed run's log: the killed one and the re-queued one
-  const std::string log = read(out / "phi=0.8" / "seed1" / "run.log");
-  int starts = 0;
-  for (auto at = log.find("# sheardem sweep"); at != std::string::npos; at = log.find("# sheardem sweep", at + 1)) ++starts;
-  EXPECT_EQ(starts, 2) << log;
+  const std::string log = read_text(out / "phi=0.8" / "seed1" / "run.log");
+  EXPECT_EQ(count(log, "# sheardem sweep"), 2) << log;
   expect_same_ensembles(ref, out);
 }
 
@@ -190,7 +172,9 @@ TEST_F(SweepScaleOut, WithoutRecoveryTheJobStopsNamingTheRunAndASecondMpirunResu
   const Result r = shell(dir_, "SHEARDEM_SWEEP_TEST_DIE='phi=0.8/seed1@0.4' " + mpirun("") + sweep(out, "--heartbeat 0.5"));
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.status, 124) << "a hang: " << r.output;
-  EXPECT_NE(r.output.find("in flight:\n  phi=0.8/seed1 on rank"), std::string::npos) << r.output;
+  const auto flight = r.output.find("in flight:\n");
+  ASSERT_NE(flight, std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  phi=0.8/seed1 on rank", flight), std::string::npos) << r.output;
   const Result again = shell(dir_, mpirun("") + sweep(out));
   ASSERT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("0 failed"), std::string::npos) << again.output;
@@ -201,7 +185,7 @@ TEST_F(SweepScaleOut, SlurmArrayTasksAndCollectMatchTheLocalSweep) {
   const fs::path ref = reference(), out = dir_ / "slurm", script = dir_ / "sweep.sbatch";
   Result r = shell(dir_, sweep(out, "--emit-slurm '" + script.string() + "' --slurm-option '--time=01:00:00'"));
   ASSERT_EQ(r.status, 0) << r.output;
-  const std::string text = read(script);
+  const std::string text = read_text(script);
   EXPECT_NE(text.find("#SBATCH --array=0-3\n"), std::string::npos) << text;
   EXPECT_NE(text.find("#SBATCH --time=01:00:00\n"), std::string::npos) << text;
   EXPECT_NE(text.find("#      1: phi=0.8/seed2\n"), std::string::npos) << text;

@@ -17,42 +17,18 @@
 #include <vector>
 
 #include "io/hdf5_file.hpp"
+#include "support/cli.hpp"
 
 namespace fs = std::filesystem;
 using sheardem::io::H5File;
 
 namespace {
 
-// The sheardem executable: $SHEARDEM_EXE, else <build>/bin/sheardem next to <build>/tests/<this test>.
-std::string sheardem_exe() {
-  if (const char* e = std::getenv("SHEARDEM_EXE")) return e;
-  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "bin" / "sheardem").string();
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-struct Result {
-  int status;
-  std::string output;
-};
-
-Result cli(const fs::path& dir, const std::string& args) {
-  const fs::path log = dir / "cli.out";
-  const std::string cmd = "'" + sheardem_exe() + "' " + args + " > '" + log.string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read(log)};
-}
+using sheardem::test::cli;
+using sheardem::test::count;
+using sheardem::test::read_text;
+using sheardem::test::Result;
+using sheardem::test::sheardem_exe;
 
 // N = 64 to 300 steps, spectrum sampled every 50 steps, checkpoints every 100. On the Serial
 // backend where there is one: two runs at once must not oversubscribe OpenMP threads under ctest -j.
@@ -122,8 +98,8 @@ TEST_F(SweepRun, RunsSkipsAndRedoesOnlyTheIncompleteRun) {
       for (const char* f : {"run.complete", "run.log", "timeseries.h5", "checkpoint.h5", "spectrum.h5",
                             "deck.resolved.toml", "sweep_point.toml"})
         EXPECT_TRUE(fs::exists(run / f)) << run / f;
-      EXPECT_EQ(read(run / "deck.resolved.toml").find("[sweep]"), std::string::npos);
-      EXPECT_NE(read(run / "deck.resolved.toml").find(std::string("seed = ") + (seed + 4)), std::string::npos);
+      EXPECT_EQ(read_text(run / "deck.resolved.toml").find("[sweep]"), std::string::npos);
+      EXPECT_NE(read_text(run / "deck.resolved.toml").find(std::string("seed = ") + (seed + 4)), std::string::npos);
     }
     // The ensemble: the mean of the two seeds' maps, SE = |difference| / 2.
     const H5File e = H5File::open_read((out / p / "spectrum.h5").string());
@@ -177,7 +153,7 @@ TEST_F(SweepRun, RunsSkipsAndRedoesOnlyTheIncompleteRun) {
   EXPECT_TRUE(fs::exists(out / "phi=0.82" / "seed2" / "run.complete"));
   for (const auto& p : points)
     for (const char* seed : {"seed1", "seed2"}) {
-      const std::string log = read(out / p / seed / "run.log");
+      const std::string log = read_text(out / p / seed / "run.log");
       const bool redone = p == "phi=0.82" && std::string(seed) == "seed2";
       EXPECT_EQ(count(log, "# sheardem sweep "), redone ? 2 : 1) << p << "/" << seed << ":\n" << log;
       EXPECT_NE(log.find("OMP_NUM_THREADS="), std::string::npos) << log;
