@@ -35,6 +35,8 @@ struct SpectrumFile {
   std::string path;
   std::map<std::string, Dataset> datasets;          // by absolute name
   std::vector<std::pair<std::string, Attr>> attrs;  // root attributes, in the file's order
+  // attributes of the other groups and datasets (/anisotropy: method, knot_spacing, converged, ...)
+  std::map<std::string, std::vector<std::pair<std::string, Attr>>> object_attrs;
   const Attr* attr(const std::string& name) const {
     for (const auto& [n, a] : attrs)
       if (n == name) return &a;
@@ -67,6 +69,20 @@ Dataset read_dataset(const io::H5File& f, const std::string& name) {
   return d;
 }
 
+std::vector<std::pair<std::string, Attr>> read_attrs(const io::H5File& f, const std::string& object) {
+  std::vector<std::pair<std::string, Attr>> out;
+  for (const auto& name : f.attr_names(object)) {
+    Attr a;
+    a.kind = f.attr_kind(object, name);
+    if (a.kind == io::AttrKind::floating) a.d = f.read_attr<double>(object, name);
+    else if (a.kind == io::AttrKind::integer) a.i = f.read_attr<std::int64_t>(object, name);
+    else if (a.kind == io::AttrKind::string) a.s = f.read_string_attr(object, name);
+    else continue;
+    out.emplace_back(name, std::move(a));
+  }
+  return out;
+}
+
 SpectrumFile read_spectrum(const std::string& path) {
   SpectrumFile s;
   s.path = path;
@@ -77,25 +93,27 @@ SpectrumFile read_spectrum(const std::string& path) {
   if (version != 2)
     throw std::runtime_error(fmt::format("{}: spectrum format_version {}, this sheardem reads 2 (re-run the point, "
                                          "or sheardem spectrum on its snapshots)", path, version));
-  for (const auto& name : f.attr_names("/")) {
-    Attr a;
-    a.kind = f.attr_kind("/", name);
-    if (a.kind == io::AttrKind::floating) a.d = f.read_attr<double>("/", name);
-    else if (a.kind == io::AttrKind::integer) a.i = f.read_attr<std::int64_t>("/", name);
-    else if (a.kind == io::AttrKind::string) a.s = f.read_string_attr("/", name);
-    else continue;
-    s.attrs.emplace_back(name, std::move(a));
-  }
+  s.attrs = read_attrs(f, "/");
   for (const auto& child : f.children("/")) {
     const std::string name = "/" + child;
+    if (auto a = read_attrs(f, name); !a.empty()) s.object_attrs[name] = std::move(a);
     if (!is_group(f, name)) {
       s.datasets[name] = read_dataset(f, name);
       continue;
     }
     if (name == "/blocks") continue;  // per-run block maps: their number differs between seeds
-    for (const auto& leaf : f.children(name)) s.datasets[name + "/" + leaf] = read_dataset(f, name + "/" + leaf);
+    for (const auto& leaf : f.children(name)) {
+      s.datasets[name + "/" + leaf] = read_dataset(f, name + "/" + leaf);
+      if (auto a = read_attrs(f, name + "/" + leaf); !a.empty()) s.object_attrs[name + "/" + leaf] = std::move(a);
+    }
   }
   return s;
+}
+
+void write_attr(io::H5File& f, const std::string& object, const std::string& name, const Attr& a) {
+  if (a.kind == io::AttrKind::floating) f.write_attr(object, name, a.d);
+  else if (a.kind == io::AttrKind::integer) f.write_attr(object, name, a.i);
+  else f.write_attr(object, name, a.s);
 }
 
 bool ends_with(const std::string& s, const std::string& tail) {
@@ -221,14 +239,15 @@ void write_seed_ensemble(const std::vector<std::string>& seed_files, const std::
       if (name == "source")
         a.s = fmt::format("# sheardem sweep: ensemble over seeds {} ({} files); the deck of seed {} follows\n{}",
                           seed_list, n, seeds.front(), a.s);
-      if (a.kind == io::AttrKind::floating) f.write_attr("/", name, a.d);
-      else if (a.kind == io::AttrKind::integer) f.write_attr("/", name, a.i);
-      else f.write_attr("/", name, a.s);
+      write_attr(f, "/", name, a);
     }
     f.write_attr("/", "n_seeds", std::int64_t(n));
     f.write_attr("/", "seeds", seed_list);
     f.write_attr("/", "ensemble", "seeds");
     for (const auto& [name, d] : out) write_dataset(f, name, d);
+    for (const auto& [object, attrs] : ref.object_attrs)  // the first seed's, as at the root
+      if (f.exists(object))
+        for (const auto& [name, a] : attrs) write_attr(f, object, name, a);
   });
 }
 

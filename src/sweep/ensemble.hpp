@@ -16,6 +16,7 @@ namespace sheardem::sweep {
 //   - /samples/*: the seeds' samples one after the other, plus /samples/seed (int64);
 //   - any other dataset: copied when equal in every seed (the k grids), else its mean
 //     (grid/ky_shift_mean).
+// Attributes of groups and datasets (/anisotropy: method, knot_spacing, ...) are the first seed's.
 // Root attributes are the first seed's with n_samples = the sum, error_estimate = the largest,
 // source = a comment line naming the ensemble followed by the first seed's source, and in
 // addition n_seeds (int64), seeds ("1,2,3") and ensemble = "seeds". Throws std::runtime_error

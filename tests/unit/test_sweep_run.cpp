@@ -108,6 +108,10 @@ TEST_F(SweepRun, RunsSkipsAndRedoesOnlyTheIncompleteRun) {
     EXPECT_EQ(e.read_string_attr("/", "format"), "sheardem-spectrum");
     EXPECT_EQ(e.read_attr<std::int64_t>("/", "n_seeds"), 2);
     EXPECT_EQ(e.read_string_attr("/", "seeds"), "1,2");
+    // every spectrum reader reads it: the groups' attributes too (the plot tool needs /anisotropy's)
+    for (const char* attr : {"method", "knot_spacing", "converged"})
+      EXPECT_TRUE(e.has_attr("/anisotropy", attr)) << attr;
+    EXPECT_EQ(e.read_string_attr("/anisotropy", "method"), a.read_string_attr("/anisotropy", "method"));
     const auto E = e.read_2d<double>("/shells/harmonic_cos", 3, 9), A = a.read_2d<double>("/shells/harmonic_cos", 3, 9),
                B = b.read_2d<double>("/shells/harmonic_cos", 3, 9);
     const auto se = e.read_2d<double>("/shells/harmonic_cos_se", 3, 9);
