@@ -41,30 +41,9 @@ Result shell(const fs::path& dir, const std::string& cmd) {
   return sheardem::test::shell(dir, "OMP_PROC_BIND=false OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + cmd);
 }
 
-// The example sweep of the issue, shortened: N = 256, phi 0.80 and 0.84 x seeds 1, 2.
-const std::string kDeck = R"([system]
-n_particles = 256
-phi = 0.84
-[shear]
-rate = 2.5e-3
-[run]
-dt = 4e-3
-strain = 0.16
-progress_seconds = 0
-[output]
-dir = "unused"
-checkpoint_every = 2000
-[spectrum]
-enabled = true
-grid = 16
-strain_min = 0.08
-strain_max = 0.16
-every = 500
-[sweep]
-"system.phi" = [0.80, 0.84]
-seeds = [1, 2]
-jobs = 2
-)";
+// The example sweep of the issue: inputs/sweep_example.toml, N = 256 at phi 0.80 and 0.84 x seeds
+// 1, 2, to strain 0.2 (about a second per run).
+const std::string kDeck = read_text(std::string(SHEARDEM_SOURCE_DIR) + "/inputs/sweep_example.toml");
 
 const std::vector<std::string> kPoints = {"phi=0.8", "phi=0.84"};
 
