@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_write.hpp"
+#include "io/format_check.hpp"
 
 namespace sheardem::spectrum {
 
@@ -307,8 +308,7 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
   const int G = grid_, S = n_shells_, na = K_ - 1;
   const AnisotropySummary& an = s.anisotropy;
   io::write_hdf5_atomically(path, [&](io::H5File& f) {
-    f.write_attr("/", "format", "sheardem-spectrum");
-    f.write_attr("/", "format_version", std::int64_t(2));
+    io::write_format_attrs(f, "sheardem-spectrum", 2);
     f.write_attr("/", "n_particles", std::int64_t(n_));
     f.write_attr("/", "box_length", L_);
     f.write_attr("/", "mass", mass_);

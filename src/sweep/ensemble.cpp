@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 #include <utility>
@@ -197,7 +198,15 @@ void write_seed_ensemble(const std::vector<std::string>& seed_files, const std::
         if (s.datasets.at(name).i != d.i)
           throw std::runtime_error(fmt::format("{}: {}: differs from {}", s.path, name, ref.path));
     } else if (!base.empty() && ref.datasets.count(base) > 0 && !ref.datasets.at(base).integer) {
+      // the larger of the scatter over seeds and the seeds' own errors propagated to their mean:
+      // a few seeds (two: one degree of freedom) can agree by chance far better than either run's
+      // time-correlated error allows (a "300 sigma" from two close seeds)
       r.d = over_seeds(base).standard_error();
+      for (std::size_t k = 0; k < r.d.size(); ++k) {
+        double within = 0;
+        for (const auto& f : files) within += f.datasets.at(name).d[k] * f.datasets.at(name).d[k];
+        r.d[k] = std::max(r.d[k], std::sqrt(within) / double(n));
+      }
     } else if (has_se) {
       r.d = over_seeds(name).mean();
     } else {

@@ -11,8 +11,10 @@ namespace sheardem::sweep {
 // Writes `out_path` (atomically) from the seed files, one per seed:
 //   - every dataset X that has a sibling X_se (map/E, shells/E, shells/anisotropy,
 //     anisotropy_index, axes/..., shells/harmonic_*): the mean of X over the seeds;
-//   - every X_se: the standard error over seeds of X, sample std (n - 1) / sqrt(n_seeds);
-//     with one seed, that seed's X and X_se unchanged;
+//   - every X_se: the larger of the standard error over seeds of X, sample std (n - 1) /
+//     sqrt(n_seeds), and the seeds' own X_se propagated to the mean, sqrt(sum X_se^2) / n_seeds
+//     (a few seeds can agree by chance far closer than their runs' errors allow); with one seed,
+//     that seed's X and X_se unchanged;
 //   - /samples/*: the seeds' samples one after the other, plus /samples/seed (int64);
 //   - any other dataset: copied when equal in every seed (the k grids), else its mean
 //     (grid/ky_shift_mean).

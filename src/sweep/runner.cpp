@@ -26,6 +26,7 @@
 
 #include "deck/deck.hpp"
 #include "io/atomic_write.hpp"
+#include "io/format_check.hpp"
 #include "sheardem/config.hpp"
 #include "sweep/ensemble.hpp"
 #include "sweep/session.hpp"
@@ -269,9 +270,7 @@ void write_index(const Plan& plan) {
   }
   fs::create_directories(plan.out);
   io::write_hdf5_atomically(plan.out + "/sweep.h5", [&](io::H5File& f) {
-    f.write_attr("/", "format", "sheardem-sweep");
-    f.write_attr("/", "format_version", std::int64_t(2));
-    f.write_attr("/", "writer", std::string("sheardem ") + SHEARDEM_VERSION);
+    io::write_format_attrs(f, "sheardem-sweep", 2);
     f.write_attr("/", "parameters", fmt::format("{}", fmt::join(keys, ",")));
     f.write_attr("/", "point_dirs", fmt::format("{}", fmt::join(dirs, ",")));
     f.write_attr("/", "seeds", fmt::format("{}", fmt::join(plan.seeds, ",")));

@@ -12,6 +12,7 @@
 
 #include "deck/deck.hpp"
 #include "io/atomic_write.hpp"
+#include "io/format_check.hpp"
 #include "io/timeseries.hpp"
 #include "stages/statistics.hpp"
 #include "theory/maps.hpp"
@@ -174,8 +175,7 @@ StageSummary run_theory_stage(const Params& p) {
   out.path = (std::filesystem::path(p.output.dir) / t.file).string();
   const std::string deck = resolved_toml(p);
   io::write_hdf5_atomically(out.path, [&](io::H5File& f) {
-    f.write_attr("/", "format", "sheardem-theory");
-    f.write_attr("/", "format_version", std::int64_t(1));
+    io::write_format_attrs(f, "sheardem-theory", 1);
     f.write_attr("/", "stage", "theory");
     f.write_attr("/", "resolved_deck", deck);
     f.create_group("/closure");

@@ -253,7 +253,9 @@ TEST(SweepEnsemble, MeanAndStandardErrorOverSeedsByHand) {
   EXPECT_NEAR(f.read_1d<double>("/shells/E")[0], 10 * m, 1e-12);
   EXPECT_NEAR(f.read_1d<double>("/shells/E_se")[0], 10 * se, 1e-12);
   EXPECT_NEAR(f.read_1d<double>("/anisotropy_index")[0], 0.1 * m, 1e-12);
-  EXPECT_NEAR(f.read_1d<double>("/anisotropy_index_se")[0], 0.1 * se, 1e-12);
+  // here the seeds agree closer (0.1 * se = 0.088) than their own errors allow: the SE is those
+  // errors propagated to the mean, sqrt(3 * 0.5^2) / 3
+  EXPECT_NEAR(f.read_1d<double>("/anisotropy_index_se")[0], std::sqrt(3 * 0.25) / 3, 1e-12);
   EXPECT_EQ(f.read_1d<double>("/grid/kx"), (std::vector<double>{-0.7, 0.0}));  // equal: copied
   EXPECT_EQ(f.read_1d<std::int64_t>("/grid/index"), (std::vector<std::int64_t>{-1, 0}));
   EXPECT_NEAR(f.read_1d<double>("/grid/ky_shift_mean")[0], 0.3, 1e-12);  // differs: mean
@@ -268,7 +270,7 @@ TEST(SweepEnsemble, TwoSeedsAndOneSeed) {
   sweep::write_seed_ensemble({t.file("a.h5"), t.file("b.h5")}, {5, 9}, t.file("e.h5"));
   {
     const io::H5File f = io::H5File::open_read(t.file("e.h5"));
-    // values 1 and 3: mean 2, SE = |3 - 1| / 2 = 1 (the seeds' own SEs over samples are not used)
+    // values 1 and 3: mean 2, SE = |3 - 1| / 2 = 1 (larger than the seeds' own 0.25, 0.75 propagated: 0.40)
     EXPECT_NEAR(f.read_2d<double>("/map/E", 2, 2)[0], 2.0, 1e-12);
     EXPECT_NEAR(f.read_2d<double>("/map/E_se", 2, 2)[0], 1.0, 1e-12);
     EXPECT_NEAR(f.read_2d<double>("/map/E_se", 2, 2)[3], 4.0, 1e-12);

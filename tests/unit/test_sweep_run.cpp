@@ -101,7 +101,7 @@ TEST_F(SweepRun, RunsSkipsAndRedoesOnlyTheIncompleteRun) {
       EXPECT_EQ(read_text(run / "deck.resolved.toml").find("[sweep]"), std::string::npos);
       EXPECT_NE(read_text(run / "deck.resolved.toml").find(std::string("seed = ") + (seed + 4)), std::string::npos);
     }
-    // The ensemble: the mean of the two seeds' maps, SE = |difference| / 2.
+    // The ensemble: the mean of the two seeds' maps, SE = max(|difference| / 2, own SEs propagated).
     const H5File e = H5File::open_read((out / p / "spectrum.h5").string());
     const H5File a = H5File::open_read((out / p / "seed1" / "spectrum.h5").string());
     const H5File b = H5File::open_read((out / p / "seed2" / "spectrum.h5").string());
@@ -114,10 +114,14 @@ TEST_F(SweepRun, RunsSkipsAndRedoesOnlyTheIncompleteRun) {
     EXPECT_EQ(e.read_string_attr("/anisotropy", "method"), a.read_string_attr("/anisotropy", "method"));
     const auto E = e.read_2d<double>("/shells/harmonic_cos", 3, 9), A = a.read_2d<double>("/shells/harmonic_cos", 3, 9),
                B = b.read_2d<double>("/shells/harmonic_cos", 3, 9);
-    const auto se = e.read_2d<double>("/shells/harmonic_cos_se", 3, 9);
+    const auto se = e.read_2d<double>("/shells/harmonic_cos_se", 3, 9),
+               sa = a.read_2d<double>("/shells/harmonic_cos_se", 3, 9),
+               sb = b.read_2d<double>("/shells/harmonic_cos_se", 3, 9);
     for (std::size_t i = 0; i < E.size(); ++i) {
       EXPECT_NEAR(E[i], 0.5 * (A[i] + B[i]), 1e-12 * std::abs(A[i] + B[i]));
-      EXPECT_NEAR(se[i], 0.5 * std::abs(A[i] - B[i]), 1e-9 * std::abs(A[i] + B[i]));
+      // the larger of the seed scatter and the runs' own errors propagated to the mean
+      const double expect = std::max(0.5 * std::abs(A[i] - B[i]), 0.5 * std::sqrt(sa[i] * sa[i] + sb[i] * sb[i]));
+      EXPECT_NEAR(se[i], expect, 1e-9 * std::abs(A[i] + B[i]) + 1e-12 * expect);
     }
   }
   {
