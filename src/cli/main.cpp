@@ -16,31 +16,13 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/guarded.hpp"
 #include "deck/deck.hpp"
 #include "sheardem/config.hpp"
 #include "stages/run.hpp"
-#include "stages/simulation.hpp"
 #include "sweep/sweep.hpp"
 
-namespace {
-
-// One place that maps failures to exit statuses: 2 bad input, 3 the simulation stopped, 1 other.
-int guarded(const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const sheardem::DeckError& e) {
-    std::fprintf(stderr, "sheardem: %s\n", e.what());
-    return 2;
-  } catch (const sheardem::SimulationError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sheardem: error: %s\n", e.what());
-    return 1;
-  }
-}
-
-}  // namespace
+using sheardem::cli::guarded;  // exit statuses: cli/guarded.hpp
 
 int main(int argc, char** argv) {
   CLI::App app{"sheardem: 2D frictional disks under Lees-Edwards shear, and their nonaffine spectra"};

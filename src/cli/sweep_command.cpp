@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/guarded.hpp"
 #include "deck/deck.hpp"
 #include "stages/run.hpp"
-#include "stages/simulation.hpp"
 #include "sweep/session.hpp"
 
 namespace sheardem::cli {
@@ -20,18 +20,16 @@ namespace {
 
 // One run in this process, exactly as the child `sheardem run <dir>/sweep_point.toml --out <dir>
 // --quiet [--restart]` of a local sweep runs it (the same deck file, so the same outputs).
+// Failures map to the exit statuses of `sheardem run` (cli/guarded.hpp).
 int run_here(const sweep::Run& r, bool restart) {
-  try {
+  return guarded([&] {
     const Params p = load_deck(r.dir + "/sweep_point.toml", {});
     RunOptions opt;
     opt.out_dir = r.dir;
     opt.restart = restart;
     opt.quiet = true;
     return run_simulation(p, resolved_toml(p), opt);
-  } catch (const SimulationError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 3;
-  }
+  });
 }
 
 }  // namespace

@@ -363,13 +363,9 @@ int run_in_process(const Options& o, const Run& r, bool restart, int threads, co
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a run killed midway leaves its lines so far, as a child's does
   int status = 1;
   try {
-    status = o.in_process(r, restart);
-  } catch (const DeckError& e) {
-    std::fprintf(stderr, "sheardem: %s\n", e.what());
-    status = 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sheardem: error: %s\n", e.what());
-    status = 1;
+    status = o.in_process(r, restart);  // maps its failures to exit statuses itself (cli/guarded.hpp)
+  } catch (...) {
+    std::fputs("sheardem sweep: the run threw an exception that is not a std::exception\n", stderr);
   }
   std::fflush(stdout);
   std::fflush(stderr);

@@ -26,9 +26,8 @@ std::string host_name();
 int available_cores();           // cores this process may run on (its affinity mask)
 
 // Runs `r` in this process through o.in_process, its stdout and stderr appended to <dir>/run.log
-// (with the `# sheardem sweep` header line a child's log gets). Returns the run's exit status;
-// exceptions of the run are caught, written to the log and mapped like main's (2 bad input, 3 the
-// simulation stopped, 1 other).
+// (with the `# sheardem sweep` header line a child's log gets). Returns the run's exit status
+// (o.in_process maps failures to statuses as `sheardem run` does).
 int run_in_process(const Options& o, const Run& r, bool restart, int threads, const std::string& how);
 
 class Session {
