@@ -2,7 +2,8 @@
 // class, every value) and attributes (kind, every value). Floats equal bit for bit when
 // rel_tol = 0, else within rel_tol of the dataset's largest magnitude (so round-off residues of
 // values that cancel to ~0 compare by the scale of their dataset; NaN equals NaN); `loose` gives
-// objects ("/samples/error_estimate", "/@error_estimate") a tolerance of their own. Returns the
+// objects ("/samples/error_estimate", "/@error_estimate") or whole groups ("/anisotropy/") a
+// tolerance of their own. Returns the
 // differences, one line each (empty: equal), and counts what it compared.
 #pragma once
 #include <algorithm>
@@ -40,9 +41,13 @@ inline bool same_double(double a, double b, double rel_tol, double scale) {
   return a == b || std::abs(a - b) <= rel_tol * scale;
 }
 
+// An object's own tolerance, else that of a group it lies in (a key ending in "/"), else tol.
 inline double tolerance_of(const Tolerances& loose, const std::string& object, double tol) {
   const auto it = loose.find(object);
-  return it == loose.end() ? tol : it->second;
+  if (it != loose.end()) return it->second;
+  for (const auto& [key, t] : loose)
+    if (!key.empty() && key.back() == '/' && object.rfind(key, 0) == 0) return t;
+  return tol;
 }
 
 inline std::string g17(double v) {
