@@ -1,5 +1,6 @@
 // Spatial reordering for locality: particles sorted by cell (ties by current index, so the
-// order is the same on every backend). Every per-particle View of the System moves together.
+// order is the same on every backend). Every per-particle View of the System moves together:
+// permute_fields iterates the field table (system/fields.hpp).
 #pragma once
 #include <Kokkos_Sort.hpp>
 
@@ -30,6 +31,21 @@ void permute_1d(View& v, const Perm& perm) {
   v = out;
 }
 
+// New particle i is old particle perm(i), for every field the table marks reordered (all of
+// them: a per-particle quantity that stays behind is scrambled).
+template <class ExecSpace, class Perm>
+void permute_fields(System<ExecSpace>& sys, const Perm& perm) {
+  for_each_field([&](auto f) {
+    using F = decltype(f);
+    if constexpr (F::reordered) {
+      if constexpr (F::components == 1)
+        permute_1d(F::of(sys), perm);
+      else
+        permute_rows(F::of(sys), perm);
+    }
+  });
+}
+
 // Sort the particles of sys by the cells of `cells` (already built). Returns the permutation:
 // new particle i is old particle perm(i).
 template <class ExecSpace>
@@ -47,21 +63,7 @@ Kokkos::View<int*, typename ExecSpace::memory_space> reorder_by_cell(System<Exec
   Kokkos::parallel_for(
       "sheardem::Reorder::perm", Kokkos::RangePolicy<ExecSpace>(0, n),
       KOKKOS_LAMBDA(const int i) { perm(i) = int(key(i) % n); });
-  permute_1d(sys.id, perm);
-  permute_1d(sys.species, perm);
-  permute_1d(sys.diameter, perm);
-  permute_1d(sys.x, perm);
-  permute_1d(sys.y, perm);
-  permute_1d(sys.vx, perm);
-  permute_1d(sys.vy, perm);
-  permute_1d(sys.omega, perm);
-  permute_1d(sys.fx, perm);
-  permute_1d(sys.fy, perm);
-  permute_1d(sys.torque, perm);
-  permute_1d(sys.drx, perm);
-  permute_1d(sys.dry, perm);
-  permute_rows(sys.cumulative, perm);
-  permute_rows(sys.instant, perm);
+  permute_fields(sys, perm);
   return perm;
 }
 

@@ -1,26 +1,15 @@
 // The System: one owner of all particle state, structure-of-arrays Views in the memory space of
-// the execution space. Kernels get the Views they need as arguments; nobody caches them.
+// the execution space. Kernels get the Views they need as arguments; nobody caches them. The
+// Views are those of the field table (fields.hpp): one View per field, allocated, copied and
+// reordered by iterating the table.
 #pragma once
 #include <cstdint>
 #include <string>
 
 #include "core/kokkos_compat.hpp"
+#include "system/fields.hpp"
 
 namespace sheardem {
-
-// Per-particle accumulators written by the force kernel (each pair adds its whole value to its
-// owner, the lower index, so sums over particles are sums over pairs).
-namespace tally {
-// cumulative since the last flush (every step)
-enum Cumulative : int { shear_work = 0, diss_normal, diss_tangential, diss_sliding, n_cumulative };
-// instantaneous, written on tally steps only
-enum Instant : int {
-  pxx = 0, pxy, pyx, pyy,     // contact virial sum r_a F_b (divide by L^2 for stress)
-  elastic_normal, elastic_tangential,
-  contacts, sliding,          // counts (as doubles; a pair counts 1 at its owner)
-  n_instant
-};
-}  // namespace tally
 
 template <class ExecSpace>
 struct System {
@@ -32,38 +21,58 @@ struct System {
   int n = 0;
   double mass = 1.0;  // equal masses (paper); inertia of disk i is mass d_i^2 / 8
 
-  view<std::uint64_t*> id;   // global id, survives reordering
-  view<int*> species;        // 0 small, 1 large
-  view<double*> diameter;
-  view<double*> x, y;        // positions in [0, L)
-  view<double*> vx, vy;      // nonaffine (peculiar) velocity c_i = u_i - rate * y_i e_x
-  view<double*> omega;       // spin (absolute; the mean flow's is -rate/2)
-  view<double*> fx, fy, torque;
-  view<double*> drx, dry;    // nonaffine displacement since the last neighbour rebuild
-  view<double**> cumulative; // (n, tally::n_cumulative)
-  view<double**> instant;    // (n, tally::n_instant)
+  // one View per field of the table: id, species, diameter, x, y, vx, vy, omega, fx, fy,
+  // torque, drx, dry, cumulative (n, tally::n_cumulative), instant (n, tally::n_instant)
+#define SHEARDEM_SYSTEM_MEMBER(member, ...) view<field_data_t<field::member>> member;
+  SHEARDEM_PARTICLE_FIELDS(SHEARDEM_SYSTEM_MEMBER)
+#undef SHEARDEM_SYSTEM_MEMBER
 
   System() = default;
   explicit System(int n_particles) { allocate(n_particles); }
 
+  // Fresh, zeroed Views of n_particles rows for every field.
   void allocate(int n_particles) {
     n = n_particles;
-    id = view<std::uint64_t*>("sheardem::System::id", n);
-    species = view<int*>("sheardem::System::species", n);
-    diameter = view<double*>("sheardem::System::diameter", n);
-    x = view<double*>("sheardem::System::x", n);
-    y = view<double*>("sheardem::System::y", n);
-    vx = view<double*>("sheardem::System::vx", n);
-    vy = view<double*>("sheardem::System::vy", n);
-    omega = view<double*>("sheardem::System::omega", n);
-    fx = view<double*>("sheardem::System::fx", n);
-    fy = view<double*>("sheardem::System::fy", n);
-    torque = view<double*>("sheardem::System::torque", n);
-    drx = view<double*>("sheardem::System::drx", n);
-    dry = view<double*>("sheardem::System::dry", n);
-    cumulative = view<double**>("sheardem::System::cumulative", n, int(tally::n_cumulative));
-    instant = view<double**>("sheardem::System::instant", n, int(tally::n_instant));
+    for_each_field([&](auto f) {
+      using F = decltype(f);
+      const std::string label = std::string("sheardem::System::") + F::name;
+      if constexpr (F::components == 1)
+        F::of(*this) = view<field_data_t<F>>(label, n);
+      else
+        F::of(*this) = view<field_data_t<F>>(label, n, F::components);
+    });
   }
 };
+
+// The host System: the same table in host memory (test fixtures, initial configurations,
+// restart). Its Views index with [] like the std::vectors it replaces.
+using HostSystem = System<Kokkos::DefaultHostExecutionSpace>;
+
+// Copy one field's View between memory spaces (and layouts): through a host-accessible mirror.
+template <class Dst, class Src>
+void copy_field(const Dst& dst, const Src& src) {
+  auto mirror = Kokkos::create_mirror_view(dst);
+  Kokkos::deep_copy(mirror, Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), src));
+  Kokkos::deep_copy(dst, mirror);
+}
+
+// Copy the fields that `select` accepts (a predicate on the descriptor type, called as
+// select(descriptor)) from src into dst, which must already hold src.n rows.
+template <class DstExec, class SrcExec, class Select>
+void copy_fields(System<DstExec>& dst, const System<SrcExec>& src, Select select) {
+  for_each_field([&](auto f) {
+    using F = decltype(f);
+    if (select(f)) copy_field(F::of(dst), F::of(src));
+  });
+}
+
+// A host copy of every field of s.
+template <class ExecSpace>
+HostSystem host_copy(const System<ExecSpace>& s) {
+  HostSystem h(s.n);
+  h.mass = s.mass;
+  copy_fields(h, s, [](auto) { return true; });
+  return h;
+}
 
 }  // namespace sheardem
