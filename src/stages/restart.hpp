@@ -15,11 +15,30 @@ auto host_copy(const V& v) {
   return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
 }
 
+// A field's View -> the file struct's vector (row-major, n x components), and back.
 template <class V, class T>
 void to_vector(const V& v, std::vector<T>& out) {
   auto h = host_copy(v);
-  out.resize(h.extent(0));
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = T(h(i));
+  if constexpr (V::rank == 1) {
+    out.resize(h.extent(0));
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = T(h(i));
+  } else {
+    const std::size_t cols = h.extent(1);
+    out.resize(h.extent(0) * cols);
+    for (std::size_t i = 0; i < h.extent(0); ++i)
+      for (std::size_t k = 0; k < cols; ++k) out[i * cols + k] = T(h(i, k));
+  }
+}
+
+template <class T, class V>
+void from_vector(const std::vector<T>& in, const V& v) {  // v: a host View of the right size
+  if constexpr (V::rank == 1) {
+    for (std::size_t i = 0; i < v.extent(0); ++i) v(i) = in[i];
+  } else {
+    const std::size_t cols = v.extent(1);
+    for (std::size_t i = 0; i < v.extent(0); ++i)
+      for (std::size_t k = 0; k < cols; ++k) v(i, k) = in[i * cols + k];
+  }
 }
 
 template <class ExecSpace>
@@ -31,14 +50,10 @@ io::Snapshot make_snapshot(Simulation<ExecSpace>& sim, const std::string& deck) 
   snap.strain = sim.strain();
   snap.le_offset = sim.box().offset;
   snap.box_length = sim.box().L;
-  to_vector(s.id, snap.id);
-  to_vector(s.species, snap.species);
-  to_vector(s.diameter, snap.diameter);
-  to_vector(s.x, snap.x);
-  to_vector(s.y, snap.y);
-  to_vector(s.vx, snap.vx);
-  to_vector(s.vy, snap.vy);
-  to_vector(s.omega, snap.omega);
+  for_each_field([&](auto f) {
+    using F = decltype(f);
+    if constexpr (F::snapshot) to_vector(F::of(s), F::of(snap));
+  });
   snap.deck = deck;
   return snap;
 }
@@ -52,17 +67,10 @@ io::Checkpoint make_checkpoint(Simulation<ExecSpace>& sim, const std::string& de
   c.strain = sim.strain();
   c.le_offset = sim.box().offset;
   c.box_length = sim.box().L;
-  to_vector(s.id, c.id);
-  to_vector(s.species, c.species);
-  to_vector(s.diameter, c.diameter);
-  to_vector(s.x, c.x);
-  to_vector(s.y, c.y);
-  to_vector(s.vx, c.vx);
-  to_vector(s.vy, c.vy);
-  to_vector(s.omega, c.omega);
-  to_vector(s.fx, c.fx);
-  to_vector(s.fy, c.fy);
-  to_vector(s.torque, c.torque);
+  for_each_field([&](auto f) {
+    using F = decltype(f);
+    if constexpr (F::checkpointed) to_vector(F::of(s), F::of(c));
+  });
   // springs of the current list, keyed by global ids
   auto& list = sim.neighbors();
   auto cnt = host_copy(list.count);
@@ -95,21 +103,16 @@ void restore_checkpoint(Simulation<ExecSpace>& sim, const io::Checkpoint& c) {
     throw std::runtime_error("checkpoint does not match the deck: it has N = " + std::to_string(c.size()) +
                              ", L = " + std::to_string(c.box_length) + "; the deck has N = " +
                              std::to_string(p.system.n_particles) + ", L = " + std::to_string(p.system.box_length));
-  HostParticles h;
-  h.id = c.id;
-  h.species.assign(c.species.begin(), c.species.end());
-  h.diameter = c.diameter;
-  h.x = c.x;
-  h.y = c.y;
-  h.vx = c.vx;
-  h.vy = c.vy;
-  h.omega = c.omega;
+  HostSystem h{int(c.size())};
+  for_each_field([&](auto f) {
+    using F = decltype(f);
+    if constexpr (F::checkpointed) from_vector(F::of(c), F::of(h));
+  });
   sim.box().offset = c.le_offset;
-  sim.set_particles(h);  // keeps this order; the list is built at the first step
+  // keeps this order (the list is built at the first step); forces F(t) too: the first half
+  // kick needs them
+  sim.set_particles(h, Simulation<ExecSpace>::Fields::checkpointed);
   auto& s = sim.system();
-  Simulation<ExecSpace>::copy_in(s.fx, c.fx);  // F(t): the first half kick needs it
-  Simulation<ExecSpace>::copy_in(s.fy, c.fy);
-  Simulation<ExecSpace>::copy_in(s.torque, c.torque);
   // springs into history rows, keyed by partner id, in the checkpoint's particle order
   std::unordered_map<std::uint64_t, int> local;
   for (std::size_t i = 0; i < c.id.size(); ++i) local[c.id[i]] = int(i);

@@ -53,19 +53,17 @@ class Simulation {
     begin_shear();
   }
 
-  // Particles given by the caller (tests, restart), velocities included. The neighbour list is
-  // built lazily (begin_shear, or the first step), so the particle order stays the caller's.
-  void set_particles(const HostParticles& h) {
-    const int n = int(h.x.size());
-    sys_.allocate(n);
-    copy_in(sys_.id, h.id);
-    copy_in(sys_.species, h.species);
-    copy_in(sys_.diameter, h.diameter);
-    copy_in(sys_.x, h.x);
-    copy_in(sys_.y, h.y);
-    copy_in(sys_.vx, h.vx);
-    copy_in(sys_.vy, h.vy);
-    copy_in(sys_.omega, h.omega);
+  // Particles given by the caller (tests, restart), velocities included: the fields of the
+  // table marked input (restart passes checkpointed: the forces too); the others start at zero.
+  // The neighbour list is built lazily (begin_shear, or the first step), so the particle order
+  // stays the caller's.
+  enum class Fields { input, checkpointed };
+  void set_particles(const host_system& h, Fields which = Fields::input) {
+    sys_.allocate(h.n);
+    copy_fields(sys_, h, [which](auto f) {
+      using F = decltype(f);
+      return which == Fields::input ? F::input : F::checkpointed;
+    });
     list_valid_ = false;
     history_loaded_ = false;
   }
@@ -175,14 +173,6 @@ class Simulation {
     history_loaded_ = true;
     list_valid_ = false;
     force_rebuild_ = true;
-  }
-
-  // host vector -> View (restart and set_particles)
-  template <class V, class Vec>
-  static void copy_in(const V& v, const Vec& src) {
-    auto h = Kokkos::create_mirror_view(v);
-    for (std::size_t i = 0; i < src.size(); ++i) h(i) = src[i];
-    Kokkos::deep_copy(v, h);
   }
 
  private:

@@ -2,19 +2,12 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace sheardem {
 
-HostParticles random_configuration(std::int64_t n, double d_small, double d_large, double L, Rng& rng) {
-  HostParticles p;
-  p.id.resize(n);
-  p.species.resize(n);
-  p.diameter.resize(n);
-  p.x.resize(n);
-  p.y.resize(n);
-  p.vx.assign(n, 0.0);
-  p.vy.assign(n, 0.0);
-  p.omega.assign(n, 0.0);
+HostSystem random_configuration(std::int64_t n, double d_small, double d_large, double L, Rng& rng) {
+  HostSystem p{int(n)};  // zeroed
   // rejection grid: cells no smaller than the largest exclusion distance 0.25 * d_large
   const double excl_max = 0.25 * d_large;
   const int nc = std::max(1, int(L / excl_max));

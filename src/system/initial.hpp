@@ -5,19 +5,17 @@
 // simulation stage (steepest descent on the normal spring energy).
 #pragma once
 #include <cstdint>
-#include <vector>
 
 #include "core/rng.hpp"
 #include "deck/params.hpp"
+#include "system/system.hpp"
 
 namespace sheardem {
 
-struct HostParticles {
-  std::vector<std::uint64_t> id;
-  std::vector<int> species;
-  std::vector<double> diameter, x, y, vx, vy, omega;
-};
+// The host System once held as a struct of vectors; the name stays for the tests that use it.
+using HostParticles = HostSystem;
 
-HostParticles random_configuration(std::int64_t n, double d_small, double d_large, double L, Rng& rng);
+// Every field zero but id, species, diameter and the positions.
+HostSystem random_configuration(std::int64_t n, double d_small, double d_large, double L, Rng& rng);
 
 }  // namespace sheardem

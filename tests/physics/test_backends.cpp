@@ -24,7 +24,7 @@ TEST(Backends, SerialAndOpenMPAgree) {
       "[system]\nn_particles = 512\nphi = 0.84\nrelax_steps = 2000\n[shear]\nrate = 2.5e-3\n[run]\ndt = 0.02\n"
       "reorder_every = 5\n");
   const HostParticles a = sheared_run<Kokkos::Serial>(p), b = sheared_run<Kokkos::OpenMP>(p);
-  ASSERT_EQ(a.id, b.id);  // same reordering
+  ASSERT_EQ(test::host_vector(a.id), test::host_vector(b.id));  // same reordering (a View's == is identity)
   double worst = 0;
   for (std::size_t i = 0; i < a.x.size(); ++i) {
     worst = std::max({worst, std::abs(a.x[i] - b.x[i]), std::abs(a.y[i] - b.y[i])});

@@ -1,4 +1,5 @@
-// Helpers shared by the simulator tests: decks from a few lines of TOML, host copies of Views.
+// Helpers shared by the simulator tests: decks from a few lines of TOML, host copies of Views
+// and of the whole System.
 #pragma once
 #include <Kokkos_Core.hpp>
 
@@ -26,23 +27,11 @@ std::vector<double> host_vector(const V& v) {
 
 namespace sheardem::test {
 
+// A host copy of every field of the simulation's System (a HostSystem; HostParticles is its old
+// name). Fields index with [] and have size(); set_particles takes it back.
 template <class Exec>
 HostParticles host_particles(Simulation<Exec>& sim) {
-  const auto& s = sim.system();
-  HostParticles h;
-  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.id);
-  auto sp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.species);
-  for (int i = 0; i < s.n; ++i) {
-    h.id.push_back(id(i));
-    h.species.push_back(sp(i));
-  }
-  h.diameter = host_vector(s.diameter);
-  h.x = host_vector(s.x);
-  h.y = host_vector(s.y);
-  h.vx = host_vector(s.vx);
-  h.vy = host_vector(s.vy);
-  h.omega = host_vector(s.omega);
-  return h;
+  return host_copy(sim.system());
 }
 
 // Run `steps` steps, averaging `totals()` every `every` steps over the last `average` steps.
