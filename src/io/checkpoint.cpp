@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <string>
 #include <stdexcept>
 #include <utility>
 
@@ -13,18 +14,16 @@
 namespace sheardem::io {
 namespace {
 
-// Plain per-particle double arrays under /particles: dataset name -> member (one table for write
-// and read, so they cannot drift apart).
-const std::pair<const char*, std::vector<double> Checkpoint::*> kParticleDoubles[] = {
-    {"diameter", &Checkpoint::diameter},
-    {"x", &Checkpoint::x},
-    {"y", &Checkpoint::y},
-    {"vx", &Checkpoint::vx},
-    {"vy", &Checkpoint::vy},
-    {"omega", &Checkpoint::omega},
-    {"fx", &Checkpoint::fx},
-    {"fy", &Checkpoint::fy},
-    {"torque", &Checkpoint::torque}};
+// Per-particle datasets: /particles/<member> for every field the table marks checkpointed, of
+// N rows (N x components values), in table order (one loop for write, read and validation).
+template <class Fn>
+void for_each_checkpoint_field(Fn&& fn) {
+  for_each_field([&](auto f) {
+    if constexpr (decltype(f)::checkpointed) fn(f);
+  });
+}
+
+std::string particle_dataset(const char* member) { return std::string("/particles/") + member; }
 
 template <class T>
 void check_length(const std::vector<T>& v, const std::string& name, std::size_t n, const char* of) {
@@ -41,8 +40,10 @@ void check_name(const std::string& name, const char* what) {
 
 void validate(const Checkpoint& c) {
   const std::size_t n = c.size(), m = c.contacts();
-  check_length(c.species, "species", n, "id");
-  for (const auto& [name, member] : kParticleDoubles) check_length(c.*member, name, n, "id");
+  for_each_checkpoint_field([&](auto f) {
+    using F = decltype(f);
+    check_length(F::of(c), F::name, n * std::size_t(F::components), "id");
+  });
   for (const auto& [name, v] : c.particle_accumulators) {
     check_name(name, "accumulator");
     check_length(v, "accumulator " + name, n, "id");
@@ -71,10 +72,13 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         f.write_attr("/", "n_contacts", static_cast<std::int64_t>(c.contacts()));
         f.write_attr("/", "deck", c.deck);
         f.write_1d("/rng_state", c.rng_state);
-        f.write_1d("/particles/id", c.id);
-        f.write_1d("/particles/species", c.species);
-        for (const auto& [name, member] : kParticleDoubles)
-          f.write_1d(std::string("/particles/") + name, c.*member);
+        for_each_checkpoint_field([&](auto fd) {
+          using F = decltype(fd);
+          if constexpr (F::components == 1)
+            f.write_1d(particle_dataset(F::name), F::of(c));
+          else
+            f.write_2d(particle_dataset(F::name), F::of(c), c.size(), std::size_t(F::components));
+        });
         f.create_group("/accumulators");
         for (const auto& [name, v] : c.particle_accumulators)
           f.write_1d("/accumulators/" + name, v);
@@ -109,10 +113,14 @@ Checkpoint read_checkpoint_file(const std::string& path) {
               fmt::format("negative n_particles ({}) or n_contacts ({})", n_attr, m_attr));
   const auto n = static_cast<std::size_t>(n_attr), m = static_cast<std::size_t>(m_attr);
   c.rng_state = f.read_1d<std::uint64_t>("/rng_state");
-  c.id = f.read_1d<std::uint64_t>("/particles/id", n);
-  c.species = f.read_1d<std::int32_t>("/particles/species", n);
-  for (const auto& [name, member] : kParticleDoubles)
-    c.*member = f.read_1d<double>(std::string("/particles/") + name, n);
+  for_each_checkpoint_field([&](auto fd) {
+    using F = decltype(fd);
+    using T = typename F::element;
+    if constexpr (F::components == 1)
+      F::of(c) = f.read_1d<T>(particle_dataset(F::name), n);
+    else
+      F::of(c) = f.read_2d<T>(particle_dataset(F::name), n, std::size_t(F::components));
+  });
   for (const std::string& name : f.children("/accumulators"))
     c.particle_accumulators[name] = f.read_1d<double>("/accumulators/" + name, n);
   c.contact_i = f.read_1d<std::uint64_t>("/contacts/i", m);

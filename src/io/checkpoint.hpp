@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "system/fields.hpp"
+
 namespace sheardem::io {
 
 inline constexpr const char* kCheckpointFormat = "sheardem-checkpoint";
@@ -18,11 +20,13 @@ struct Checkpoint {
   std::int64_t step = 0;
   double time = 0, strain = 0, le_offset = 0, box_length = 0;
   std::vector<std::uint64_t> rng_state;  // the generator's words (xoshiro256: 4), any length
-  // Per particle, all of length N = id.size(), in the simulator's current order.
-  std::vector<std::uint64_t> id;
-  std::vector<std::int32_t> species;
-  std::vector<double> diameter, x, y, vx, vy, omega;  // vx, vy: nonaffine velocity
-  std::vector<double> fx, fy, torque;                 // forces at `step`
+  // Per particle, all of length N = id.size() (times the components), in the simulator's
+  // current order: the fields the table (system/fields.hpp) marks checkpointed, by their member
+  // names (id, species, diameter, x, y, vx, vy, omega, fx, fy, torque; the forces at `step`).
+#define SHEARDEM_CHECKPOINT_MEMBER(member, T, comps, R, C, ...) \
+  SHEARDEM_IF_FLAG(C, std::vector<T> member;)
+  SHEARDEM_PARTICLE_FIELDS(SHEARDEM_CHECKPOINT_MEMBER)
+#undef SHEARDEM_CHECKPOINT_MEMBER
   std::map<std::string, std::vector<double>> particle_accumulators;  // name -> N values
   // Contact history, one entry per ordered pair (global ids), all of length M.
   std::vector<std::uint64_t> contact_i, contact_j;

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
@@ -20,13 +24,55 @@ void check_length(const std::vector<T>& v, const char* name, std::size_t n) {
         fmt::format("snapshot: '{}' has {} values, 'id' has {}", name, v.size(), n));
 }
 
-// Interleave two components with z = 0 into an N x 3 row-major array (ParaView wants 3D).
-std::vector<double> xyz(const std::vector<double>& a, const std::vector<double>& b) {
-  std::vector<double> out(3 * a.size(), 0.0);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    out[3 * i] = a[i];
-    out[3 * i + 1] = b[i];
+// The fields the table (system/fields.hpp) marks snapshot, in table order.
+template <class Fn>
+void for_each_snapshot_field(Fn&& fn) {
+  for_each_field([&](auto f) {
+    using F = decltype(f);
+    if constexpr (F::snapshot) {
+      static_assert(F::components == 1, "a snapshot field has one component");
+      static_assert(F::snapshot_column < 3, "an (n, 3) snapshot dataset has columns 0, 1, 2");
+      static_assert(F::snapshot_column < 0 || std::is_same_v<typename F::element, double>,
+                    "a column of an (n, 3) snapshot dataset is a double");
+      fn(f);
+    }
+  });
+}
+
+// One dataset of /particles: a 1-D field, or an (n, 3) array gathering the column fields of one
+// dataset name (adjacent in the table; z = 0, ParaView wants 3D). "position" is the XDMF
+// geometry, every other dataset an XDMF attribute.
+struct SnapshotDataset {
+  std::string name;
+  bool vector = false;
+  const char* number = "Float";  // XDMF NumberType and Precision
+  int precision = 8;
+};
+
+template <class T>
+SnapshotDataset scalar_dataset(const char* name) {
+  if constexpr (std::is_same_v<T, std::uint64_t>) return {name, false, "UInt", 8};
+  else if constexpr (std::is_same_v<T, std::int32_t>) return {name, false, "Int", 4};
+  else {
+    static_assert(std::is_same_v<T, double>, "snapshot fields are uint64, int32 or double");
+    return {name, false, "Float", 8};
   }
+}
+
+// The datasets in the order they are written (a column dataset where its first column is).
+std::vector<SnapshotDataset> snapshot_datasets() {
+  std::vector<SnapshotDataset> out;
+  for_each_snapshot_field([&](auto f) {
+    using F = decltype(f);
+    if constexpr (F::snapshot_column < 0) {
+      out.push_back(scalar_dataset<typename F::element>(F::snapshot_dataset));
+    } else if (out.empty() || out.back().name != F::snapshot_dataset) {
+      for (const auto& d : out)
+        if (d.name == F::snapshot_dataset)
+          throw std::logic_error(fmt::format("snapshot: the columns of '{}' are not adjacent in the field table", d.name));
+      out.push_back({F::snapshot_dataset, true, "Float", 8});
+    }
+  });
   return out;
 }
 
@@ -89,11 +135,10 @@ std::string xdmf_grid(const std::string& h5_name, std::size_t n, double time,
       indent, n);
   g += indent + "  <Geometry GeometryType=\"XYZ\">\n" + item("position", n3.c_str(), "Float", 8) +
        indent + "  </Geometry>\n";
-  g += attribute("id", "Scalar", n1, "UInt", 8);
-  g += attribute("species", "Scalar", n1, "Int", 4);
-  g += attribute("diameter", "Scalar", n1, "Float", 8);
-  g += attribute("nonaffine_velocity", "Vector", n3, "Float", 8);
-  g += attribute("spin", "Scalar", n1, "Float", 8);
+  for (const SnapshotDataset& d : snapshot_datasets())
+    if (d.name != "position")
+      g += attribute(d.name.c_str(), d.vector ? "Vector" : "Scalar", d.vector ? n3 : n1, d.number,
+                     d.precision);
   return g + indent + "</Grid>\n";
 }
 
@@ -117,13 +162,10 @@ std::string xdmf_sidecar_path(const std::string& h5_path) {
 
 void write_snapshot(const std::string& path, const Snapshot& s) {
   const std::size_t n = s.size();
-  check_length(s.species, "species", n);
-  check_length(s.diameter, "diameter", n);
-  check_length(s.x, "x", n);
-  check_length(s.y, "y", n);
-  check_length(s.vx, "vx", n);
-  check_length(s.vy, "vy", n);
-  check_length(s.omega, "omega", n);
+  for_each_snapshot_field([&](auto f) {
+    using F = decltype(f);
+    check_length(F::of(s), F::name, n);
+  });
   write_hdf5_atomically(path, [&](H5File& f) {
     write_format_attrs(f, kSnapshotFormat, kSnapshotFormatVersion);
     f.write_attr("/", "step", s.step);
@@ -133,13 +175,28 @@ void write_snapshot(const std::string& path, const Snapshot& s) {
     f.write_attr("/", "box_length", s.box_length);
     f.write_attr("/", "n_particles", static_cast<std::int64_t>(n));
     f.write_attr("/", "deck", s.deck);
-    const std::string p = kParticles;
-    f.write_1d(p + "/id", s.id);
-    f.write_1d(p + "/species", s.species);
-    f.write_1d(p + "/diameter", s.diameter);
-    f.write_2d(p + "/position", xyz(s.x, s.y), n, 3);
-    f.write_2d(p + "/nonaffine_velocity", xyz(s.vx, s.vy), n, 3);
-    f.write_1d(p + "/spin", s.omega);
+    // column fields fill `xyz`, written when the next field names another dataset
+    const std::string p = std::string(kParticles) + "/";
+    std::string pending;
+    std::vector<double> xyz;
+    auto flush = [&] {
+      if (!pending.empty()) f.write_2d(p + pending, xyz, n, 3);
+      pending.clear();
+    };
+    for_each_snapshot_field([&](auto fd) {
+      using F = decltype(fd);
+      if (pending != F::snapshot_dataset) flush();
+      if constexpr (F::snapshot_column < 0) {
+        f.write_1d(p + F::snapshot_dataset, F::of(s));
+      } else {
+        if (pending.empty()) {
+          pending = F::snapshot_dataset;
+          xyz.assign(3 * n, 0.0);
+        }
+        for (std::size_t i = 0; i < n; ++i) xyz[3 * i + F::snapshot_column] = F::of(s)[i];
+      }
+    });
+    flush();
   });
   write_text_atomically(xdmf_sidecar_path(path),
                         xdmf_document(xdmf_grid(file_name_of(path), n, s.time, "    ")));
@@ -158,18 +215,20 @@ Snapshot read_snapshot(const std::string& path) {
   const auto n_attr = f.read_attr<std::int64_t>("/", "n_particles");
   if (n_attr < 0) hdf5_fail(path, "/@n_particles", fmt::format("negative ({})", n_attr));
   const auto n = static_cast<std::size_t>(n_attr);
-  const std::string p = kParticles;
-  s.id = f.read_1d<std::uint64_t>(p + "/id", n);
-  s.species = f.read_1d<std::int32_t>(p + "/species", n);
-  s.diameter = f.read_1d<double>(p + "/diameter", n);
-  s.omega = f.read_1d<double>(p + "/spin", n);
-  const std::vector<double> pos = f.read_2d<double>(p + "/position", n, 3);
-  const std::vector<double> vel = f.read_2d<double>(p + "/nonaffine_velocity", n, 3);
-  s.x.resize(n), s.y.resize(n), s.vx.resize(n), s.vy.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    s.x[i] = pos[3 * i], s.y[i] = pos[3 * i + 1];
-    s.vx[i] = vel[3 * i], s.vy[i] = vel[3 * i + 1];
-  }
+  const std::string p = std::string(kParticles) + "/";
+  std::map<std::string, std::vector<double>> columns;  // (n, 3) datasets, read once
+  for_each_snapshot_field([&](auto fd) {
+    using F = decltype(fd);
+    if constexpr (F::snapshot_column < 0) {
+      F::of(s) = f.read_1d<typename F::element>(p + F::snapshot_dataset, n);
+    } else {
+      auto it = columns.find(F::snapshot_dataset);
+      if (it == columns.end())
+        it = columns.emplace(F::snapshot_dataset, f.read_2d<double>(p + F::snapshot_dataset, n, 3)).first;
+      F::of(s).resize(n);
+      for (std::size_t i = 0; i < n; ++i) F::of(s)[i] = it->second[3 * i + F::snapshot_column];
+    }
+  });
   return s;
 }
 

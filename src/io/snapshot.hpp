@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "system/fields.hpp"
+
 namespace sheardem::io {
 
 inline constexpr const char* kSnapshotFormat = "sheardem-snapshot";
@@ -20,11 +22,13 @@ struct Snapshot {
   double strain = 0;      // accumulated shear strain gammadot * t
   double le_offset = 0;   // Lees-Edwards image offset in x, in [0, box_length)
   double box_length = 0;  // L, d_m
-  std::vector<std::uint64_t> id;    // global particle id
-  std::vector<std::int32_t> species;
-  std::vector<double> diameter, x, y;
-  std::vector<double> vx, vy;  // nonaffine (peculiar) velocity: v - gammadot * y * e_x
-  std::vector<double> omega;   // spin
+  // Per particle, of length N = id.size(): the fields the table (system/fields.hpp) marks
+  // snapshot, by their member names (id, species, diameter, x, y, vx, vy, omega; vx, vy the
+  // nonaffine velocity v - gammadot * y * e_x, omega the spin).
+#define SHEARDEM_SNAPSHOT_MEMBER(member, T, comps, R, C, S, ...) \
+  SHEARDEM_IF_FLAG(S, std::vector<T> member;)
+  SHEARDEM_PARTICLE_FIELDS(SHEARDEM_SNAPSHOT_MEMBER)
+#undef SHEARDEM_SNAPSHOT_MEMBER
   std::string deck;            // resolved deck text (TOML)
   std::size_t size() const { return id.size(); }
 };
