@@ -231,7 +231,11 @@ std::vector<std::string> check_data_items(const std::string& xml, const std::str
     refs.push_back(file + ":" + dataset);
     H5File f = H5File::open_read(dir + "/" + file);
     std::string shape;
-    for (hsize_t d : f.shape(dataset)) shape += (shape.empty() ? "" : " ") + std::to_string(d);
+    // appended piecewise: `const char* + std::string` trips g++ 12's -Wrestrict false positive in C++20
+    for (hsize_t d : f.shape(dataset)) {
+      if (!shape.empty()) shape += ' ';
+      shape += std::to_string(d);
+    }
     EXPECT_EQ(shape, dims) << file << ":" << dataset;
   }
   return refs;
