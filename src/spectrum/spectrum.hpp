@@ -38,6 +38,11 @@ class Transform {
   using memory_space = typename ExecSpace::memory_space;
   using dview = Kokkos::View<double*, memory_space>;
   using iview = Kokkos::View<int*, memory_space>;
+  // The FFT buffer is host memory (fftw_malloc): the spread kernel may write into it only when
+  // ExecSpace can reach HostSpace. (Whether the host can reach memory_space is the wrong question:
+  // under CUDA UVM it can, yet a CUDA kernel cannot write a host allocation.)
+  static constexpr bool spread_into_fft_buffer =
+      Kokkos::SpaceAccessibility<ExecSpace, Kokkos::HostSpace>::accessible;
 
   Transform(int n_particles, double L, const Options& o)
       : n_(n_particles), L_(L), opt_(o), kernel_(choose_kernel(o.tolerance)) {
@@ -55,7 +60,7 @@ class Transform {
       nfy_ = fft_friendly(kmax(int(std::ceil(kernel_.oversampling * (2 * Ky_ + 1))), 2 * kernel_.width));
       fft_ = std::make_unique<Fft2d>(nfx_, nfy_);
       const std::size_t cells = std::size_t(2) * nfx_ * nfy_;
-      if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, memory_space>::accessible) {
+      if constexpr (spread_into_fft_buffer) {
         grid_ = Kokkos::View<double*, memory_space>(fft_->data(), cells);  // unmanaged: spread into the FFT buffer
       } else {
         grid_ = dview("sheardem::Spectrum::grid", cells);
@@ -116,7 +121,7 @@ class Transform {
     Kokkos::deep_copy(grid_, 0.0);
     spread<ExecSpace>(u_, v_, vx, vy, n_, nfx_, nfy_, kernel_.width, kernel_.beta, grid_);
     Kokkos::fence();
-    if constexpr (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, memory_space>::accessible) {
+    if constexpr (!spread_into_fft_buffer) {
       Kokkos::View<double*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h(
           fft_->data(), grid_.extent(0));
       Kokkos::deep_copy(h, grid_);
