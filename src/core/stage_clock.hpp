@@ -24,13 +24,13 @@ class Lap {
       last_ = Clock::now();
     }
   }
-  // charge the time since the last reading to one stage
   // the time since the last reading was charged elsewhere (a nested Lap)
   void reset() {
     if (!t_) return;
     ExecSpace().fence();
     last_ = Clock::now();
   }
+  // charge the time since the last reading to one stage
   void operator()(double StageTimes::*stage) {
     if (!t_) return;
     ExecSpace().fence();

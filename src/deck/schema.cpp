@@ -5,8 +5,9 @@
 namespace sheardem::deck {
 
 const std::vector<SectionSchema>& schema() {
-  // [spectrum] and [theory] are reserved for later stages: the sections are accepted, every
-  // key in them is still unknown. Add their keys here when those stages exist.
+  // One entry per deck section: its input keys and the keys of its [name.derived] table. A key
+  // not listed here is unknown (with a suggestion). deck.cpp reads them into Params and
+  // resolved.cpp writes them back; [sweep] fills no Params (src/sweep/ reads it).
   static const std::vector<SectionSchema> sections = {
       {"system",
        {"n_particles", "phi", "diameter_ratio", "seed", "relax_steps", "relax_overlap"},

@@ -85,7 +85,7 @@ TEST(ContactLaw, ActionReactionAndTorques) {
   ContactInput ji{-ij.dx, -ij.dy, ij.rj, ij.ri, -ij.dvx, -ij.dvy, ij.wj, ij.wi, -ij.sx, -ij.sy};
   const auto a = law.evaluate(ij, 4e-3), b = law.evaluate(ji, 4e-3);
   ASSERT_TRUE(a.touching);
-  EXPECT_EQ(a.fx, -b.fx);  // bitwise: the full list computes every pair twice
+  EXPECT_EQ(a.fx, -b.fx);  // bitwise: after a reordering the other disk may own the pair
   EXPECT_EQ(a.fy, -b.fy);
   EXPECT_EQ(a.sx, -b.sx);
   EXPECT_EQ(a.sy, -b.sy);

@@ -3,7 +3,8 @@
 Snapshot: docs/output-format.md (format "sheardem-snapshot", version 1).
 Spectrum: docs/spectrum.md (format "sheardem-spectrum", version 2: the stage's unbiased anisotropy;
           version 1 files are refused, their anisotropy is the biased ratio).
-Theory:   docs/theory.md (root attribute stage = "theory"; no format attribute yet).
+Theory:   docs/theory.md (format "sheardem-theory", version 1; recognised by its root attribute
+          stage = "theory", which the files written before the format attribute carry too).
 Sweep:    docs/plots.md (format "sheardem-sweep": parameters, point_dirs, /points/values).
 """
 import glob
