@@ -1,5 +1,6 @@
 // Hard cases, each a short bounded run: the run completes with finite state, or stops with a
-// SimulationError that says why. Never a NaN run, never a lost particle.
+// SimulationError that says why. Never a NaN run, never a lost particle. Each case says which of
+// the two it must do (today every case must complete), so a regression that stops a good run fails.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +25,7 @@ struct Case {
   const char* name;
   const char* toml;
   int steps;
+  bool must_complete;  // false: must stop with a SimulationError
 };
 
 class HardCase : public ::testing::TestWithParam<Case> {};
@@ -35,22 +37,25 @@ TEST_P(HardCase, CompletesOrStopsClearly) {
   try {
     sim.initialize();
     for (int s = 0; s < c.steps; ++s) sim.step(s % 100 == 0);
-    expect_sane(sim);
-    const Totals t = sim.totals();
-    EXPECT_TRUE(std::isfinite(t.pxx + t.pyy + t.mcxx));
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("step"), std::string::npos) << e.what();
+    EXPECT_FALSE(c.must_complete) << "stopped at step " << sim.step_count() << ": " << e.what();
+    return;
   }
+  EXPECT_TRUE(c.must_complete) << "ran " << c.steps << " steps where it must stop";
+  expect_sane(sim);
+  const Totals t = sim.totals();
+  EXPECT_TRUE(std::isfinite(t.pxx + t.pyy + t.mcxx));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, HardCase,
-    ::testing::Values(Case{"phi090", "phi = 0.90\n[run]\ndt = 0.02\n", 2000},
-                      Case{"phi070", "phi = 0.70\n[run]\ndt = 0.02\n", 2000},
-                      Case{"slow", "[shear]\nrate = 2.5e-7\n[run]\ndt = 0.02\n", 2000},
-                      Case{"fast", "[shear]\nrate = 2.5e-2\n[run]\ndt = 0.02\n", 4000},
-                      Case{"heavy_overlap", "phi = 0.88\nrelax_steps = 0\n[run]\ndt = 0.02\n", 2000},
-                      Case{"near_dt_limit", "[run]\ndt = 1.7\n", 2000}),
+    ::testing::Values(Case{"phi090", "phi = 0.90\n[run]\ndt = 0.02\n", 2000, true},
+                      Case{"phi070", "phi = 0.70\n[run]\ndt = 0.02\n", 2000, true},
+                      Case{"slow", "[shear]\nrate = 2.5e-7\n[run]\ndt = 0.02\n", 2000, true},
+                      Case{"fast", "[shear]\nrate = 2.5e-2\n[run]\ndt = 0.02\n", 4000, true},
+                      Case{"heavy_overlap", "phi = 0.88\nrelax_steps = 0\n[run]\ndt = 0.02\n", 2000, true},
+                      Case{"near_dt_limit", "[run]\ndt = 1.7\n", 2000, true}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // Lees-Edwards offset after a total strain of 20 and of 1e4 (many wraps): same physics as the
