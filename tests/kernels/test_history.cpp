@@ -2,8 +2,11 @@
 // crossings: the forces on every particle (matched by global id) are the same before and after.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "stages/simulation.hpp"
 #include "support/fixtures.hpp"
@@ -16,6 +19,43 @@ struct ById {
   std::map<std::uint64_t, std::array<double, 3>> f;
   double spring_energy = 0;
 };
+
+// Every nonzero tangential spring keyed by its pair of global ids (lower id first), seen from
+// the lower id: s_ij = -s_ji, so a spring restored with the wrong sign or on the wrong pair shows.
+using Springs = std::map<std::pair<std::uint64_t, std::uint64_t>, std::array<double, 2>>;
+
+Springs springs_by_pair(Simulation<Exec>& sim) {
+  const auto& list = sim.neighbors();
+  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.system().id);
+  auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
+  auto half = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.half);
+  auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbors);
+  auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_x);
+  auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_y);
+  Springs out;
+  for (int i = 0; i < sim.system().n; ++i) {
+    for (int k = half(i); k < cnt(i); ++k) {  // owner slots: where the springs live
+      if (sx(i, k) == 0.0 && sy(i, k) == 0.0) continue;
+      const std::uint64_t a = id(i), b = id(nb(i, k));
+      const double sign = a < b ? 1.0 : -1.0;
+      out[{std::min(a, b), std::max(a, b)}] = {sign * sx(i, k), sign * sy(i, k)};
+    }
+  }
+  return out;
+}
+
+void expect_same_springs(const Springs& a, const Springs& b, const char* what) {
+  ASSERT_GT(a.size(), 100u) << what << ": too few loaded springs to test";
+  ASSERT_EQ(a.size(), b.size()) << what;
+  double scale = 0;
+  for (const auto& [pair, s] : a) scale = std::max(scale, std::hypot(s[0], s[1]));
+  for (const auto& [pair, s] : a) {
+    const auto it = b.find(pair);
+    ASSERT_NE(it, b.end()) << what << ": spring of " << pair.first << "-" << pair.second << " lost";
+    EXPECT_NEAR(s[0], it->second[0], 1e-9 * scale) << what << ", pair " << pair.first << "-" << pair.second;
+    EXPECT_NEAR(s[1], it->second[1], 1e-9 * scale) << what << ", pair " << pair.first << "-" << pair.second;
+  }
+}
 
 ById forces_by_id(Simulation<Exec>& sim) {
   // dt = 0: springs are not advanced, only evaluated
@@ -64,16 +104,19 @@ TEST(ContactHistory, SurvivesManyLeesEdwardsWraps) {
   // jump the offset forward by whole box lengths plus the same residue: physics unchanged
   for (int s = 0; s < 200; ++s) sim.step();
   const ById before = forces_by_id(sim);
+  const Springs springs_before = springs_by_pair(sim);
   const double L = sim.box().L, before_offset = sim.box().offset;
   sim.box().advance(1e4);  // 1e4 box lengths: the offset comes back to itself modulo L
   const double gap = std::abs(sim.box().offset - before_offset);
   EXPECT_LT(std::min(gap, L - gap), 1e-9 * L);
   EXPECT_GE(sim.box().offset, 0.0);
   EXPECT_LT(sim.box().offset, L);
-  sim.rebuild();
+  sim.rebuild();  // reorder_every = 1: pairs change owner, so restored springs change sign
   const ById after = forces_by_id(sim);
+  const Springs springs_after = springs_by_pair(sim);
   ASSERT_EQ(before.f.size(), after.f.size());
   EXPECT_NEAR(before.spring_energy, after.spring_energy, 1e-9 * before.spring_energy);
+  expect_same_springs(springs_before, springs_after, "1e4 Lees-Edwards wraps");
 }
 
 TEST(ContactHistory, OverflowGrowsCapacity) {
