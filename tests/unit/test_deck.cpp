@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "deck/deck.hpp"
 #include "deck/prescan.hpp"
+#include "deck/schema.hpp"
 #include "deck/suggest.hpp"
 
 namespace sheardem {
@@ -54,6 +56,44 @@ void expect_same(const Params& a, const Params& b) {
   EXPECT_EQ(a.output.snapshot_strains, b.output.snapshot_strains);
   EXPECT_EQ(a.output.checkpoint_every, b.output.checkpoint_every);
   EXPECT_EQ(a.output.energy_budget, b.output.energy_budget);
+  EXPECT_EQ(a.spectrum.enabled, b.spectrum.enabled);
+  EXPECT_EQ(a.spectrum.grid, b.spectrum.grid);
+  EXPECT_EQ(a.spectrum.method, b.spectrum.method);
+  EXPECT_EQ(a.spectrum.tolerance, b.spectrum.tolerance);
+  EXPECT_EQ(a.spectrum.strain_min, b.spectrum.strain_min);
+  EXPECT_EQ(a.spectrum.strain_max, b.spectrum.strain_max);
+  EXPECT_EQ(a.spectrum.every, b.spectrum.every);
+  EXPECT_EQ(a.spectrum.file, b.spectrum.file);
+  const TheoryParams &t = a.theory, &u = b.theory;
+  EXPECT_EQ(t.closure, u.closure);
+  EXPECT_EQ(t.contact, u.contact);
+  EXPECT_EQ(t.mu_c, u.mu_c);
+  EXPECT_EQ(t.mu_c_from, u.mu_c_from);
+  EXPECT_EQ(t.mu_c_shift_se, u.mu_c_shift_se);
+  EXPECT_EQ(t.omega_block, u.omega_block);
+  EXPECT_EQ(t.phi0, u.phi0);
+  EXPECT_EQ(t.eps, u.eps);
+  EXPECT_EQ(t.theta0, u.theta0);
+  EXPECT_EQ(t.a0_over_kn, u.a0_over_kn);
+  EXPECT_EQ(t.phi_inf, u.phi_inf);
+  EXPECT_EQ(t.phi_c, u.phi_c);
+  EXPECT_EQ(t.p0, u.p0);
+  EXPECT_EQ(t.p_phi, u.p_phi);
+  EXPECT_EQ(t.p_theta, u.p_theta);
+  EXPECT_EQ(t.eta0, u.eta0);
+  EXPECT_EQ(t.eta_phi, u.eta_phi);
+  EXPECT_EQ(t.eta_theta, u.eta_theta);
+  EXPECT_EQ(t.xi0, u.xi0);
+  EXPECT_EQ(t.kappa0, u.kappa0);
+  EXPECT_EQ(t.omega_phi, u.omega_phi);
+  EXPECT_EQ(t.omega_theta, u.omega_theta);
+  EXPECT_EQ(t.box_length, u.box_length);
+  EXPECT_EQ(t.n_modes, u.n_modes);
+  EXPECT_EQ(t.fd_step, u.fd_step);
+  EXPECT_EQ(t.noise, u.noise);
+  EXPECT_EQ(t.noise_shear_amplitude, u.noise_shear_amplitude);
+  EXPECT_EQ(t.fluctuation_k_step, u.fluctuation_k_step);
+  EXPECT_EQ(t.file, u.file);
 }
 
 // Parse a deck that must fail; check key() and that the message holds every fragment.
@@ -186,7 +226,7 @@ TEST(DeckError, UnknownKeySuggestsInSectionAndAcrossSections) {
   expect_error("[system]\nzzzzzzzz = 1\n", "system.zzzzzzzz", {"unknown key 'zzzzzzzz'"});
 }
 
-TEST(DeckError, ReservedSectionsHaveNoKeysYet) {
+TEST(DeckError, SpectrumAndTheoryRejectUnknownKeys) {
   EXPECT_NO_THROW(parse_deck("[spectrum]\n[theory]\n", "d"));
   expect_error("[spectrum]\nbins = 10\n", "spectrum.bins", {"unknown key 'bins' in [spectrum]"});
   expect_error("[theory]\nmu = 1\n", "theory.mu", {"unknown key", "contact.mu"});
@@ -311,16 +351,39 @@ TEST(DeckOverride, FileErrorsKeepTheirLine) {
 // ---- resolved deck ------------------------------------------------------------------------
 
 TEST(DeckResolved, RoundTripIsExact) {
-  expect_round_trip("");
-  expect_round_trip("[system]\nn_particles = 130\nphi = 0.8123456789012345\nseed = 42\n"
-                    "[contact]\ne_n = 0.123456789\nmu = 0\nrotation = false\n"
-                    "[shear]\nrate = 3.3e-4\nsllod = true\n[run]\ndt = 0.0123\nstrain = 0.1\n");
-  expect_round_trip("[contact]\nk_n = 3.0\neta_n = 0.7\netat_over_etan = 0.3\n");
-  expect_round_trip("[run]\nsteps = 12345\n[output]\nsnapshot_every = 100\nsnapshot_strains = [0.1, 2]\n");
-  expect_round_trip("[shear]\nrate = 0\n[run]\nsteps = 10\n");
-  expect_round_trip("[run]\nstrain = 0\n");
-  expect_round_trip("[output]\ndir = \"a \\\"b\\\" \\\\ c\\t\\u0001 \\u00e9\"\n");
-  expect_round_trip("", {"run.dt=0.001", "contact.mu=1"});
+  // Every value off its default somewhere, so a key the resolved deck drops or rounds shows.
+  const std::vector<std::string> decks = {
+      "",
+      "[system]\nn_particles = 130\nphi = 0.8123456789012345\nseed = 42\n"
+      "[contact]\ne_n = 0.123456789\nmu = 0\nrotation = false\n"
+      "[shear]\nrate = 3.3e-4\nsllod = true\n[run]\ndt = 0.0123\nstrain = 0.1\n",
+      "[contact]\nk_n = 3.0\neta_n = 0.7\netat_over_etan = 0.3\n",
+      "[run]\nsteps = 12345\n[output]\nsnapshot_every = 100\nsnapshot_strains = [0.1, 2]\n",
+      "[shear]\nrate = 0\n[run]\nsteps = 10\n",
+      "[run]\nstrain = 0\n",
+      "[output]\ndir = \"a \\\"b\\\" \\\\ c\\t\\u0001 \\u00e9\"\n",
+      "[spectrum]\nenabled = true\ngrid = 34\nmethod = \"exact\"\ntolerance = 3.3e-9\n"
+      "strain_min = 0.25\nstrain_max = 1.7\nevery = 7\nfile = \"e of k.h5\"\n",
+      "[spectrum]\nk_max = 2.345678\n",  // grid derived from k_max: the resolved deck says grid
+      "[theory]\nclosure = \"given\"\ncontact = \"frictional\"\nmu_c = 0.123456789\nomega_block = false\n"
+      "phi0 = 0.71\neps = 1.25e-4\ntheta0 = 3.5e-7\na0_over_kn = 0.031\nphi_inf = 0.91\nphi_c = 0.79\n"
+      "p0 = 1.1\np_phi = 2.2\np_theta = 3.3\neta0 = 4.4\neta_phi = 5.5\neta_theta = 6.6\nxi0 = 7.7\n"
+      "kappa0 = 8.8\nomega_phi = -9.9\nomega_theta = -1.01\nbox_length = 123.456\nn_modes = 17\n"
+      "fd_step = 2e-6\nnoise = \"fdt+shear_stress\"\nnoise_shear_amplitude = 2.5\n"
+      "fluctuation_k_step = 0.125\nfile = \"modes.h5\"\n",
+      "[theory]\ncontact = \"frictional\"\nmu_c_from = \"out/run 1\"\nmu_c_shift_se = -1.5\n"
+      "noise = \"shear_stress\"\n",
+  };
+  for (const auto& d : decks) expect_round_trip(d);
+  expect_round_trip("", {"run.dt=0.001", "contact.mu=1", "spectrum.grid=16", "theory.n_modes=5"});
+  // every section that fills Params is exercised above ([sweep] fills none: src/sweep reads it)
+  for (const auto& section : deck::schema()) {
+    if (section.name == "sweep") continue;
+    const std::string header = "[" + std::string(section.name) + "]";
+    EXPECT_TRUE(std::any_of(decks.begin(), decks.end(),
+                            [&](const std::string& d) { return d.find(header) != std::string::npos; }))
+        << header << " has no round-trip deck";
+  }
 }
 
 TEST(DeckResolved, WritesInputsOnceAndDerivedTables) {
