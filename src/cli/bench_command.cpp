@@ -35,15 +35,20 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("--lammps-input", st->opt.lammps_dir, "write the LAMMPS peer input in.N<N>.lmp per N to this folder");
   app->add_flag("--no-spectrum", st->no_spectrum, "do not time spectrum samples");
   app->add_flag("--no-output", st->no_output, "do not time snapshot and checkpoint writes");
-  return Command{app, [st] {
-                   st->opt.sizes = st->sizes;
-                   st->opt.spectrum = !st->no_spectrum;
-                   st->opt.output = !st->no_output;
-                   for (auto n : st->sizes)
-                     if (n % 2 != 0)
-                       throw DeckError(fmt::format("bench --n: {} is odd; N must be even (half small, half large disks)", n), "");
-                   return run_bench(st->deck, st->overrides, st->opt);
-                 }};
+  // member by member, as the other commands: an aggregate initialiser that leaves out
+  // before_kokkos trips -Wmissing-field-initializers
+  Command c;
+  c.app = app;
+  c.run = [st] {
+    st->opt.sizes = st->sizes;
+    st->opt.spectrum = !st->no_spectrum;
+    st->opt.output = !st->no_output;
+    for (auto n : st->sizes)
+      if (n % 2 != 0)
+        throw DeckError(fmt::format("bench --n: {} is odd; N must be even (half small, half large disks)", n), "");
+    return run_bench(st->deck, st->overrides, st->opt);
+  };
+  return c;
 }
 
 }  // namespace sheardem::cli

@@ -254,7 +254,10 @@ int schedule(Session& session, int size) {
   }
   if (!queue.empty()) {
     std::string left;
-    for (std::size_t i : queue) left += " " + run_label(plan, plan.runs[i]);
+    for (std::size_t i : queue) {  // piecewise: `" " + std::string` trips g++ 12's -Wrestrict in C++20
+      left += ' ';
+      left += run_label(plan, plan.runs[i]);
+    }
     session.say(fmt::format("sweep: stopped: no worker rank left; not done:{}; the same mpirun again resumes them", left));
     for (std::size_t i : queue) session.abandoned(i, "not run: no worker rank left");
   }
