@@ -379,7 +379,9 @@ TEST(DeckResolved, RoundTripIsExact) {
   // every section that fills Params is exercised above ([sweep] fills none: src/sweep reads it)
   for (const auto& section : deck::schema()) {
     if (section.name == "sweep") continue;
-    const std::string header = "[" + std::string(section.name) + "]";
+    std::string header = "[";  // appended: `"[" + name` trips g++ 12's -Wrestrict (C++20)
+    header += section.name;
+    header += ']';
     EXPECT_TRUE(std::any_of(decks.begin(), decks.end(),
                             [&](const std::string& d) { return d.find(header) != std::string::npos; }))
         << header << " has no round-trip deck";
