@@ -44,9 +44,18 @@ inline Result shell(const std::filesystem::path& dir, const std::string& cmd) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text(log)};
 }
 
+// 'S' for the shell. Appended, not `"'" + s`: g++ 12 warns -Wrestrict on a literal + a temporary
+// string under C++20 (a false positive, an error with -Werror).
+inline std::string quoted(const std::string& s) {
+  std::string q = "'";
+  q += s;
+  q += '\'';
+  return q;
+}
+
 // `sheardem ARGS`.
 inline Result cli(const std::filesystem::path& dir, const std::string& args) {
-  return shell(dir, "'" + sheardem_exe() + "' " + args);
+  return shell(dir, quoted(sheardem_exe()) + " " + args);
 }
 
 }  // namespace sheardem::test

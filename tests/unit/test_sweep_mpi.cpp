@@ -32,6 +32,7 @@ using sheardem::io::H5File;
 namespace {
 
 using sheardem::test::count;
+using sheardem::test::quoted;
 using sheardem::test::read_text;
 using sheardem::test::Result;
 using sheardem::test::sheardem_exe;
@@ -81,8 +82,8 @@ class SweepScaleOut : public ::testing::Test {
     if (!HasFailure()) fs::remove_all(dir_);
   }
   std::string sweep(const fs::path& out, const std::string& more = "") const {
-    return "'" + sheardem_exe() + "' sweep '" + (dir_ / "sweep.toml").string() + "' --out '" + out.string() +
-           "' --threads-per-run 1 " + more;
+    return quoted(sheardem_exe()) + " sweep " + quoted((dir_ / "sweep.toml").string()) + " --out " +
+           quoted(out.string()) + " --threads-per-run 1 " + more;
   }
   static std::string mpirun(const std::string& flags) {
 #ifdef SHEARDEM_ENABLE_MPI
