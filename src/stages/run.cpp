@@ -20,7 +20,7 @@
 #include "spectrum/spectrum.hpp"
 #include "stages/restart.hpp"
 #include "stages/simulation.hpp"
-#include "stages/statistics.hpp"
+#include "core/steady_state.hpp"
 #include "stages/timeseries_row.hpp"
 
 namespace sheardem {

@@ -14,7 +14,7 @@
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
 #include "io/timeseries.hpp"
-#include "stages/statistics.hpp"
+#include "core/steady_state.hpp"
 #include "theory/maps.hpp"
 #include "theory/modes.hpp"
 

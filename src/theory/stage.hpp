@@ -10,7 +10,7 @@
 namespace sheardem::theory {
 
 // mu_c of option B and where it came from. From a run (`mu_c_from`, a run folder or its
-// timeseries.h5): the steady sigma_xy / p, the run summary's estimator (src/stages/statistics.hpp:
+// timeseries.h5): the steady sigma_xy / p, the run summary's estimator (src/core/steady_state.hpp:
 // mean of the `friction` column over the second half of the run in strain, SE of 10 block means),
 // shifted by `mu_c_shift_se` SE. Throws std::invalid_argument "theory.mu_c_from = "...": why".
 struct MuC {

@@ -145,7 +145,7 @@ TEST(TheoryDeck, StageWritesTheFile) {
 #include <fstream>
 
 #include "io/timeseries.hpp"
-#include "stages/statistics.hpp"
+#include "core/steady_state.hpp"
 #include "theory/stage.hpp"
 
 namespace {

@@ -1,4 +1,5 @@
-// Steady-state statistics of a time series: the averaging window and block means.
+// Steady-state statistics of a time series: the averaging window and block means (host only, no
+// Kokkos: the run summary and the theory stage both use them, so neither depends on the other).
 #pragma once
 #include <cmath>
 #include <cstddef>
