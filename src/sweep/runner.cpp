@@ -84,6 +84,22 @@ std::string log_header(const Options& o, const std::vector<std::string>& args, i
 
 std::string run_deck_path(const Run& r) { return r.dir + "/sweep_point.toml"; }
 
+// What every start of a run does, as a child or in-process: its folder, its deck file, and its
+// run.log opened for appending with the `# sheardem sweep` header line. Returns the log's fd.
+int prepare_run(const Options& o, const Run& r, const std::vector<std::string>& args, int threads,
+                const std::string& how) {
+  fs::create_directories(r.dir);
+  io::write_text_atomically(run_deck_path(r), r.resolved);
+  const std::string log = r.dir + "/run.log";
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", log, std::strerror(errno)));
+  const std::string header = log_header(o, args, threads, how);
+  if (::write(fd, header.data(), header.size()) < 0) {
+    // the header is a courtesy; the run's own output follows anyway
+  }
+  return fd;
+}
+
 // A per-run lock (<dir>/.run.lock) around an in-process run: two processes never run one folder
 // (two array tasks of one index, a rank wrongly given up on and the rank its run went to).
 struct RunLock {
@@ -112,16 +128,8 @@ std::vector<std::string> child_args(const Options& o, const Run& r, bool restart
 // Starts one run; its stdout and stderr go to <dir>/run.log (appended: a resumed run keeps the
 // story of the earlier tries). Returns the child's pid.
 pid_t launch(const Options& o, const Run& r, bool restart, int threads) {
-  fs::create_directories(r.dir);
-  io::write_text_atomically(run_deck_path(r), r.resolved);
   const std::vector<std::string> args = child_args(o, r, restart);
-  const std::string log = r.dir + "/run.log";
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", log, std::strerror(errno)));
-  const std::string header = log_header(o, args, threads, "");
-  if (::write(fd, header.data(), header.size()) < 0) {
-    // the header is a courtesy; the run's own output follows anyway
-  }
+  const int fd = prepare_run(o, r, args, threads, "");
 
   std::vector<std::string> env;
   for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
@@ -326,7 +334,6 @@ void write_where(const Run& r, const Where& w) {
 }
 
 Where read_where(const Run& r) {
-  Where w;
   std::istringstream in(read_file(r.dir + "/run.where"));
   Where got;
   bool ok = false;
@@ -337,22 +344,15 @@ Where read_where(const Run& r) {
     else if (name == "wall_s") in >> got.wall_s;
     else break;
   }
-  return ok ? got : w;
+  return ok ? got : Where{};
 }
 
 int run_in_process(const Options& o, const Run& r, bool restart, int threads, const std::string& how) {
   if (!o.in_process) throw std::logic_error("sweep: no in-process runner set");
   RunLock lock(r);
-  io::write_text_atomically(run_deck_path(r), r.resolved);
-  const std::string log = r.dir + "/run.log";
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", log, std::strerror(errno)));
   std::vector<std::string> args = child_args(o, r, restart);
   args[0] = "(in process)";
-  const std::string header = log_header(o, args, threads, how + " ");
-  if (::write(fd, header.data(), header.size()) < 0) {
-    // a courtesy line, as for a child
-  }
+  const int fd = prepare_run(o, r, args, threads, how + " ");
   // stdout and stderr of the run into its log, as a child's; restored afterwards
   std::fflush(stdout);
   std::fflush(stderr);

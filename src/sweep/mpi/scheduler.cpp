@@ -70,7 +70,6 @@ struct DoneMsg {
 // What mpi_prepare found; read by run_sweep_mpi.
 struct Layout {
   bool active = false;  // MPI initialised here with > 1 rank
-  bool initialised = false;
   bool lost = false;    // rank 0 gave up on a rank: MPI_Finalize would wait for it
   int status = 0;       // rank 0's exit status, for MPI_Abort
   int rank = 0, size = 1;
@@ -385,7 +384,6 @@ std::shared_ptr<void> mpi_prepare(const Options& o) {
   if (o.run_index >= 0 || o.collect || !o.emit_slurm.empty() || !launcher_present()) return nullptr;
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
-  g_layout.initialised = true;
   std::shared_ptr<void> handle(static_cast<void*>(&g_layout), [](void*) {
     int finalized = 0;
     MPI_Finalized(&finalized);
