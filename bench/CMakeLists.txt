@@ -3,3 +3,6 @@
 add_executable(bench_spectrum bench_spectrum.cpp)
 target_link_libraries(bench_spectrum PRIVATE sheardem_core benchmark::benchmark sheardem_warnings)
 set_target_properties(bench_spectrum PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+add_executable(bench_step bench_step.cpp)
+target_link_libraries(bench_step PRIVATE sheardem_core benchmark::benchmark sheardem_warnings)
+set_target_properties(bench_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -1,7 +1,7 @@
 // Linked-cell binning: count -> exclusive scan -> fill (Cabana's pattern), on an nc x nc grid of
 // square cells no smaller than the list cutoff. The Lees-Edwards shift is handled by the
 // neighbour search (it shifts the columns it visits across the y boundary), so the cells are the
-// plain grid of the square box.
+// plain grid of the square box. Each cell lists its particles by index (on every backend).
 #pragma once
 #include <stdexcept>
 #include <string>
@@ -71,6 +71,19 @@ struct CellList {
           const int c = cell_of_(i);
           const int slot = Kokkos::atomic_fetch_add(&count_(c), 1);
           particles_(offset_(c) + slot) = i;
+        });
+    // the fill's order within a cell depends on the threads: sort each cell by index
+    Kokkos::parallel_for(
+        "sheardem::Binning::sort", Kokkos::RangePolicy<ExecSpace>(0, ncell), KOKKOS_LAMBDA(const int c) {
+          for (int a = offset_(c) + 1; a < offset_(c + 1); ++a) {  // insertion sort: cells are small
+            const int v = particles_(a);
+            int b = a - 1;
+            while (b >= offset_(c) && particles_(b) > v) {
+              particles_(b + 1) = particles_(b);
+              --b;
+            }
+            particles_(b + 1) = v;
+          }
         });
   }
 };

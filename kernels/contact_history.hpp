@@ -44,7 +44,7 @@ struct ContactHistory {
     auto hx = sx;
     auto hy = sy;
     auto ncount = list.count;
-    auto half = list.half;
+    auto first_owned = list.first_owned;
     auto nb = list.neighbors;
     auto lx = list.spring_x;
     auto ly = list.spring_y;
@@ -53,11 +53,11 @@ struct ContactHistory {
         "sheardem::History::restore", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
           const int m = cnt(i);
           const std::uint64_t gi = id(i);
-          for (int k = 0; k < half(i); ++k) {
+          for (int k = 0; k < first_owned(i); ++k) {
             lx(i, k) = 0.0;
             ly(i, k) = 0.0;
           }
-          for (int k = half(i); k < ncount(i); ++k) {
+          for (int k = first_owned(i); k < ncount(i); ++k) {
             const int j = nb(i, k);
             const std::uint64_t gj = id(j);
             double vx = 0.0, vy = 0.0;

@@ -1,12 +1,19 @@
 // Contact forces: each pair is evaluated once, by its owner (the lower index, kernels/
-// neighbor_list.hpp), in two kernels and without atomics on any backend:
-//   pairs:  particle i walks its owner slots (partners j > i): contact law, spring update, its own
-//           force and torque, every pair tally (shear work, dissipation, virial, energies, counts),
-//           and the partner's share of the force and torque left in the slot;
-//   gather: particle j adds the shares left for it by its owners i < j (reverse(j, k)).
-// Every sum runs in the sorted order of the rows, so the result is bitwise the same on every
-// backend and thread count.
+// neighbor_list.hpp), without atomics on any backend, in one of two shapes:
+//   gather (GPU; any backend): one work item per particle in two kernels,
+//     pairs:  particle i walks its owner slots (partners j > i): contact law, spring update, its
+//             own force and torque, every pair tally, and the partner's share left in the slot;
+//     gather: particle j adds the shares left for it by its owners i < j (reverse(j, k)).
+//   newton (host backends): Newton's third law in one pass over the list's stripes of cell rows
+//     (neighbor_list.hpp): a particle adds its share straight into its partner's force. Stripes
+//     of one colour never write the same particle, so the colours run one after the other and
+//     the stripes of a colour in parallel; every force is summed in the same order (colour,
+//     stripe, place in the stripe) whatever the thread count. No shares, no second pass.
+// Both give every force in a fixed order, so a run is bitwise the same on every thread count;
+// the two shapes add the same terms in different orders (equal to rounding: test_golden).
 #pragma once
+#include <type_traits>
+
 #include "kernels/neighbor_list.hpp"
 #include "physics/contact_law.hpp"
 
@@ -17,120 +24,176 @@ struct ForceOptions {
   double dgamma = 0.0;       // strain increment of the coming affine shift (shear work)
   bool cumulative = true;    // add this step's shear work and dissipation
   bool instant = false;      // write virial, elastic energy and contact counts
+
+  // A time step: springs advance by dt; the budget tallies if asked; instant tallies at output.
+  static ForceOptions step(double dt, double dgamma, bool budget, bool instant) {
+    return ForceOptions{dt, dgamma, budget, instant};
+  }
+  // The forces and instant tallies of a state, springs not advanced (dt = 0), no budget.
+  static ForceOptions state() { return ForceOptions{0.0, 0.0, false, true}; }
+  // Forces only (relaxation).
+  static ForceOptions forces_only() { return ForceOptions{0.0, 0.0, false, false}; }
 };
 
-// Cumulative / Instant are compile-time, so a step without tallies carries none of their arithmetic.
+enum class ForceKernel { gather, newton };
+
+// The shape a backend uses by default: newton where the memory is the host's, gather elsewhere.
+template <class ExecSpace>
+constexpr ForceKernel default_force_kernel() {
+  return std::is_same<typename ExecSpace::memory_space, Kokkos::HostSpace>::value ? ForceKernel::newton
+                                                                                    : ForceKernel::gather;
+}
+
+// The pair tallies one owner accumulates over its slots (Cumulative / Instant are compile-time,
+// so a step without tallies carries none of their arithmetic), then writes to its rows.
+template <bool Cumulative, bool Instant>
+struct OwnerTallies {
+  double work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
+  double pxx = 0.0, pxy = 0.0, pyx = 0.0, pyy = 0.0, en = 0.0, et = 0.0, nct = 0.0, nsl = 0.0;
+
+  // a slot evaluated by the law (touching, or a spring being cleared)
+  KOKKOS_INLINE_FUNCTION void add(const ContactInput& in, const ContactOutput& c, const ContactLaw& law,
+                                  double dgamma) {
+    if constexpr (Cumulative) dtan += c.diss_tangential;  // also spends a cleared spring's energy
+    if (!c.touching) return;
+    if constexpr (Cumulative) {
+      work -= dgamma * in.dy * c.fx;
+      dn += c.diss_normal;
+      dsl += c.diss_sliding;
+    }
+    if constexpr (Instant) {
+      pxx += in.dx * c.fx;
+      pxy += in.dx * c.fy;
+      pyx += in.dy * c.fx;
+      pyy += in.dy * c.fy;
+      en += 0.5 * law.k_n * c.xi * c.xi;
+      et += 0.5 * law.k_t * (c.sx * c.sx + c.sy * c.sy);
+      nct += 1.0;
+      nsl += c.sliding ? 1.0 : 0.0;
+    }
+  }
+
+  template <class Cum, class Ins>
+  KOKKOS_INLINE_FUNCTION void write(int i, const Cum& cum, const Ins& ins) const {
+    if constexpr (Cumulative) {
+      cum(i, tally::shear_work) += work;
+      cum(i, tally::diss_normal) += dn;
+      cum(i, tally::diss_tangential) += dtan;
+      cum(i, tally::diss_sliding) += dsl;
+    }
+    if constexpr (Instant) {
+      ins(i, tally::pxx) = pxx;
+      ins(i, tally::pxy) = pxy;
+      ins(i, tally::pyx) = pyx;
+      ins(i, tally::pyy) = pyy;
+      ins(i, tally::elastic_normal) = en;
+      ins(i, tally::elastic_tangential) = et;
+      ins(i, tally::contacts) = nct;
+      ins(i, tally::sliding) = nsl;
+    }
+  }
+};
+
+// What every owner slot needs, by value (the Views are handles): the state, the list, the law.
+template <class ExecSpace>
+struct PairContext {
+  using system_type = System<ExecSpace>;
+  typename system_type::template view<double*> x, y, vx, vy, w, d;
+  Kokkos::View<int**, typename ExecSpace::memory_space> nb;
+  Kokkos::View<double**, typename ExecSpace::memory_space> lsx, lsy;
+  Box box;
+  ContactLaw law;
+  double dt;
+
+  PairContext(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& b, const ContactLaw& l,
+              double dt_)
+      : x(sys.x), y(sys.y), vx(sys.vx), vy(sys.vy), w(sys.omega), d(sys.diameter), nb(list.neighbors),
+        lsx(list.spring_x), lsy(list.spring_y), box(b), law(l), dt(dt_) {}
+
+  // The owner i's data, read once per row.
+  struct Owner {
+    double x, y, vx, vy, r, w;
+  };
+  KOKKOS_INLINE_FUNCTION Owner owner(int i) const { return Owner{x(i), y(i), vx(i), vy(i), 0.5 * d(i), w(i)}; }
+
+  // Slot k of owner i: false when the pair is apart with no spring (most slots: nothing to do);
+  // otherwise the law's output, the spring stored back, `in` holding the pair's geometry.
+  KOKKOS_INLINE_FUNCTION bool evaluate(int i, int k, int j, const Owner& o, ContactInput& in,
+                                       ContactOutput& c) const {
+    in.dx = o.x - x(j);
+    in.dy = o.y - y(j);
+    box.minimum_image(in.dx, in.dy);
+    in.ri = o.r;
+    in.rj = 0.5 * d(j);
+    in.sx = lsx(i, k);
+    in.sy = lsy(i, k);
+    const double rsum = in.ri + in.rj;
+    if (in.dx * in.dx + in.dy * in.dy >= rsum * rsum && in.sx == 0.0 && in.sy == 0.0) return false;
+    // full velocities: peculiar parts plus the mean-flow difference rate * dy e_x
+    in.dvx = (o.vx - vx(j)) + box.rate * in.dy;
+    in.dvy = o.vy - vy(j);
+    in.wi = o.w;
+    in.wj = w(j);
+    c = law.evaluate(in, dt);
+    lsx(i, k) = c.sx;
+    lsy(i, k) = c.sy;
+    return true;
+  }
+};
+
+// gather, pass 1: owners' own forces and the partners' shares in the slots
 template <class ExecSpace, bool Cumulative, bool Instant>
 void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
                          const ContactLaw& law, const ForceOptions& opt) {
-  auto x = sys.x;
-  auto y = sys.y;
-  auto vx = sys.vx;
-  auto vy = sys.vy;
-  auto w = sys.omega;
-  auto d = sys.diameter;
+  const PairContext<ExecSpace> ctx(sys, list, box, law, opt.dt);
   auto fx = sys.fx;
   auto fy = sys.fy;
   auto tq = sys.torque;
   auto cum = sys.cumulative;
   auto ins = sys.instant;
   auto ncount = list.count;
-  auto half = list.half;
-  auto nb = list.neighbors;
-  auto lsx = list.spring_x;
-  auto lsy = list.spring_y;
+  auto first_owned = list.first_owned;
   auto pfx = list.pair_fx;
   auto pfy = list.pair_fy;
   auto ptj = list.pair_tj;
-  const Box b = box;
-  const ContactLaw cl = law;
-  const ForceOptions o = opt;
+  const double dgamma = opt.dgamma;
   Kokkos::parallel_for(
       "sheardem::Force::pairs", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
-        (void)cum;  // captured here: CUDA's extended lambdas may not first-capture inside if constexpr
-        (void)ins;
         double f_x = 0.0, f_y = 0.0, t = 0.0;
-        double work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
-        double pxx = 0.0, pxy = 0.0, pyx = 0.0, pyy = 0.0, en = 0.0, et = 0.0, nct = 0.0, nsl = 0.0;
+        OwnerTallies<Cumulative, Instant> tally;
+        const auto o = ctx.owner(i);
         ContactInput in;
-        in.ri = 0.5 * d(i);
-        in.wi = w(i);
-        const double xi = x(i), yi = y(i), vxi = vx(i), vyi = vy(i);
-        for (int k = half(i); k < ncount(i); ++k) {
-          const int j = nb(i, k);
-          in.dx = xi - x(j);
-          in.dy = yi - y(j);
-          b.minimum_image(in.dx, in.dy);
-          in.rj = 0.5 * d(j);
-          in.sx = lsx(i, k);
-          in.sy = lsy(i, k);
-          const double rsum = in.ri + in.rj;
-          // most slots are pairs apart with no spring: nothing to do but clear the share
-          if (in.dx * in.dx + in.dy * in.dy >= rsum * rsum && in.sx == 0.0 && in.sy == 0.0) {
+        ContactOutput c;
+        for (int k = first_owned(i); k < ncount(i); ++k) {
+          if (!ctx.evaluate(i, k, ctx.nb(i, k), o, in, c)) {
             pfx(i, k) = 0.0;
             pfy(i, k) = 0.0;
             ptj(i, k) = 0.0;
             continue;
           }
-          // full velocities: peculiar parts plus the mean-flow difference rate * dy e_x
-          in.dvx = (vxi - vx(j)) + b.rate * in.dy;
-          in.dvy = vyi - vy(j);
-          in.wj = w(j);
-          const ContactOutput c = cl.evaluate(in, o.dt);
-          lsx(i, k) = c.sx;
-          lsy(i, k) = c.sy;
           pfx(i, k) = c.fx;  // zero when not touching
           pfy(i, k) = c.fy;
           ptj(i, k) = c.tj;
-          if constexpr (Cumulative) dtan += c.diss_tangential;  // also spends a cleared spring's energy
+          tally.add(in, c, ctx.law, dgamma);
           if (!c.touching) continue;
           f_x += c.fx;
           f_y += c.fy;
           t += c.ti;
-          if constexpr (Cumulative) {
-            work -= o.dgamma * in.dy * c.fx;
-            dn += c.diss_normal;
-            dsl += c.diss_sliding;
-          }
-          if constexpr (Instant) {
-            pxx += in.dx * c.fx;
-            pxy += in.dx * c.fy;
-            pyx += in.dy * c.fx;
-            pyy += in.dy * c.fy;
-            en += 0.5 * cl.k_n * c.xi * c.xi;
-            et += 0.5 * cl.k_t * (c.sx * c.sx + c.sy * c.sy);
-            nct += 1.0;
-            nsl += c.sliding ? 1.0 : 0.0;
-          }
         }
         fx(i) = f_x;
         fy(i) = f_y;
         tq(i) = t;
-        if constexpr (Cumulative) {
-          cum(i, tally::shear_work) += work;
-          cum(i, tally::diss_normal) += dn;
-          cum(i, tally::diss_tangential) += dtan;
-          cum(i, tally::diss_sliding) += dsl;
-        }
-        if constexpr (Instant) {
-          ins(i, tally::pxx) = pxx;
-          ins(i, tally::pxy) = pxy;
-          ins(i, tally::pyx) = pyx;
-          ins(i, tally::pyy) = pyy;
-          ins(i, tally::elastic_normal) = en;
-          ins(i, tally::elastic_tangential) = et;
-          ins(i, tally::contacts) = nct;
-          ins(i, tally::sliding) = nsl;
-        }
+        tally.write(i, cum, ins);
       });
 }
 
+// gather, pass 2: each particle adds the shares its owners left for it
 template <class ExecSpace>
 void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) {
   auto fx = sys.fx;
   auto fy = sys.fy;
   auto tq = sys.torque;
-  auto half = list.half;
+  auto first_owned = list.first_owned;
   auto nb = list.neighbors;
   auto rev = list.reverse;
   auto pfx = list.pair_fx;
@@ -139,7 +202,7 @@ void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
   Kokkos::parallel_for(
       "sheardem::Force::gather", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int j) {
         double f_x = fx(j), f_y = fy(j), t = tq(j);
-        for (int k = 0; k < half(j); ++k) {
+        for (int k = 0; k < first_owned(j); ++k) {
           const int i = nb(j, k), s = rev(j, k);
           f_x -= pfx(i, s);
           f_y -= pfy(i, s);
@@ -151,17 +214,91 @@ void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
       });
 }
 
+// newton: the stripes of one colour, each particle's own sum and its partners' shares at once
+template <class ExecSpace, bool Cumulative, bool Instant>
+void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
+                        const ContactLaw& law, const ForceOptions& opt, int colour) {
+  const PairContext<ExecSpace> ctx(sys, list, box, law, opt.dt);
+  auto fx = sys.fx;
+  auto fy = sys.fy;
+  auto tq = sys.torque;
+  auto cum = sys.cumulative;
+  auto ins = sys.instant;
+  auto ncount = list.count;
+  auto first_owned = list.first_owned;
+  auto order = list.stripe_order;
+  auto offset = list.stripe_offset;
+  const double dgamma = opt.dgamma;
+  Kokkos::parallel_for(
+      "sheardem::Force::newton", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
+      KOKKOS_LAMBDA(const int half_stripe) {
+        const int s = 2 * half_stripe + colour;
+        for (int p = offset(s); p < offset(s + 1); ++p) {
+          const int i = order(p);
+          double f_x = 0.0, f_y = 0.0, t = 0.0;
+          OwnerTallies<Cumulative, Instant> tally;
+          const auto o = ctx.owner(i);
+          ContactInput in;
+          ContactOutput c;
+          for (int k = first_owned(i); k < ncount(i); ++k) {
+            const int j = ctx.nb(i, k);
+            if (!ctx.evaluate(i, k, j, o, in, c)) continue;
+            tally.add(in, c, ctx.law, dgamma);
+            if (!c.touching) continue;
+            f_x += c.fx;
+            f_y += c.fy;
+            t += c.ti;
+            fx(j) -= c.fx;
+            fy(j) -= c.fy;
+            tq(j) += c.tj;
+          }
+          fx(i) += f_x;
+          fy(i) += f_y;
+          tq(i) += t;
+          tally.write(i, cum, ins);
+        }
+      });
+}
+
+// F = 0 and T = 0 (the newton kernel adds into them), one pass
+template <class ExecSpace>
+void clear_forces(const System<ExecSpace>& sys) {
+  auto fx = sys.fx;
+  auto fy = sys.fy;
+  auto tq = sys.torque;
+  Kokkos::parallel_for(
+      "sheardem::Force::clear", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
+        fx(i) = 0.0;
+        fy(i) = 0.0;
+        tq(i) = 0.0;
+      });
+}
+
+template <class ExecSpace, bool Cumulative, bool Instant>
+void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
+                       const ContactLaw& law, const ForceOptions& opt, ForceKernel kernel) {
+  if (kernel == ForceKernel::newton && list.stripes >= 2) {
+    clear_forces(sys);
+    newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, 0);
+    newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, 1);
+    return;
+  }
+  compute_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt);
+  gather_pair_forces(sys, list);
+}
+
+// F, torques and the asked tallies of the current state; the springs advance by opt.dt.
 template <class ExecSpace>
 void compute_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
-                    const ContactLaw& law, const ForceOptions& opt) {
+                    const ContactLaw& law, const ForceOptions& opt,
+                    ForceKernel kernel = default_force_kernel<ExecSpace>()) {
   if (opt.cumulative) {
-    if (opt.instant) compute_pair_forces<ExecSpace, true, true>(sys, list, box, law, opt);
-    else compute_pair_forces<ExecSpace, true, false>(sys, list, box, law, opt);
+    if (opt.instant) compute_forces_as<ExecSpace, true, true>(sys, list, box, law, opt, kernel);
+    else compute_forces_as<ExecSpace, true, false>(sys, list, box, law, opt, kernel);
   } else {
-    if (opt.instant) compute_pair_forces<ExecSpace, false, true>(sys, list, box, law, opt);
-    else compute_pair_forces<ExecSpace, false, false>(sys, list, box, law, opt);
+    if (opt.instant) compute_forces_as<ExecSpace, false, true>(sys, list, box, law, opt, kernel);
+    else compute_forces_as<ExecSpace, false, false>(sys, list, box, law, opt, kernel);
   }
-  gather_pair_forces(sys, list);
 }
 
 }  // namespace sheardem

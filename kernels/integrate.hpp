@@ -2,7 +2,8 @@
 //   kick   c += dt/2 F/m  (SLLOD: c_x -= dt/2 rate c_y),  w += dt/2 T/I
 //   drift  r += c dt, then the affine shift x += dgamma * y (dgamma = rate dt), then wrap
 // The drift also accumulates the nonaffine displacement since the last rebuild and returns
-// max |dr|^2, the one number the host reads each step (the rebuild check).
+// max |dr|^2, the one number the host reads each step (the rebuild check). The first kick and
+// the drift run as one kernel (kick_drift); the second kick alone.
 #pragma once
 #include "system/system.hpp"
 
@@ -15,6 +16,27 @@ struct IntegratorOptions {
   bool rotation = true;
 };
 
+// Half a kick of one particle: c += dt/2 (F/m - SLLOD rate c_y e_x), w += dt/2 T/I; the SLLOD term's
+// part of the shear work (-rate m c_x c_y dt/2) is added to `work`.
+struct HalfKick {
+  double h, inv_m, m, shear;
+  bool rot;
+  HalfKick(const IntegratorOptions& opt, double mass)
+      : h(0.5 * opt.dt), inv_m(1.0 / mass), m(mass), shear(opt.sllod ? opt.rate : 0.0), rot(opt.rotation) {}
+
+  KOKKOS_INLINE_FUNCTION void operator()(double& cx, double& cy, double& w, double fx, double fy, double tq, double d,
+                                         double& work) const {
+    if (shear != 0.0) work -= m * cx * cy * shear * h;
+    const double cy0 = cy;
+    cx += h * (fx * inv_m - shear * cy0);
+    cy += h * fy * inv_m;
+    if (rot) {
+      const double inertia = m * d * d / 8.0;
+      w += h * tq / inertia;
+    }
+  }
+};
+
 template <class ExecSpace>
 void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt) {
   auto vx = sys.vx;
@@ -25,39 +47,48 @@ void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt) {
   auto tq = sys.torque;
   auto d = sys.diameter;
   auto cum = sys.cumulative;
-  const double h = 0.5 * opt.dt, inv_m = 1.0 / sys.mass, m = sys.mass;
-  const double shear = opt.sllod ? opt.rate : 0.0;
-  const bool rot = opt.rotation;
+  const HalfKick k(opt, sys.mass);
   Kokkos::parallel_for(
       "sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
-        const double cy = vy(i);
-        // SLLOD's -rate c_y term feeds the kinetic part of the shear work: -rate m c_x c_y dt
-        if (shear != 0.0) cum(i, tally::shear_work) -= m * vx(i) * cy * shear * h;
-        vx(i) += h * (fx(i) * inv_m - shear * cy);
-        vy(i) += h * fy(i) * inv_m;
-        if (rot) {
-          const double inertia = m * d(i) * d(i) / 8.0;
-          w(i) += h * tq(i) / inertia;
-        }
+        double cx = vx(i), cy = vy(i), wi = w(i), work = 0.0;
+        k(cx, cy, wi, fx(i), fy(i), tq(i), d(i), work);
+        if (k.shear != 0.0) cum(i, tally::shear_work) += work;
+        vx(i) = cx;
+        vy(i) = cy;
+        w(i) = wi;
       });
 }
 
+// The first half kick and the drift, fused (one pass: each particle's kick then its move).
 // Returns max |dr|^2 over particles (nonaffine displacement since the last rebuild).
 template <class ExecSpace>
-double drift(const System<ExecSpace>& sys, const Box& box_after, const IntegratorOptions& opt) {
+double kick_drift(const System<ExecSpace>& sys, const Box& box_after, const IntegratorOptions& opt) {
   auto x = sys.x;
   auto y = sys.y;
   auto vx = sys.vx;
   auto vy = sys.vy;
+  auto w = sys.omega;
+  auto fx = sys.fx;
+  auto fy = sys.fy;
+  auto tq = sys.torque;
+  auto d = sys.diameter;
+  auto cum = sys.cumulative;
   auto drx = sys.drx;
   auto dry = sys.dry;
+  const HalfKick k(opt, sys.mass);
   const double dt = opt.dt, dgamma = opt.rate * opt.dt;
   const Box b = box_after;
   double max_dr2 = 0.0;
   Kokkos::parallel_reduce(
-      "sheardem::Integrate::drift", Kokkos::RangePolicy<ExecSpace>(0, sys.n),
+      "sheardem::Integrate::kick_drift", Kokkos::RangePolicy<ExecSpace>(0, sys.n),
       KOKKOS_LAMBDA(const int i, double& local_max) {
-        const double ddx = vx(i) * dt, ddy = vy(i) * dt;
+        double cx = vx(i), cy = vy(i), wi = w(i), work = 0.0;
+        k(cx, cy, wi, fx(i), fy(i), tq(i), d(i), work);
+        if (k.shear != 0.0) cum(i, tally::shear_work) += work;
+        vx(i) = cx;
+        vy(i) = cy;
+        w(i) = wi;
+        const double ddx = cx * dt, ddy = cy * dt;
         double xi = x(i) + ddx + dgamma * y(i);  // affine shift with the height before the move
         double yi = y(i) + ddy;
         b.wrap(xi, yi);

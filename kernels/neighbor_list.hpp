@@ -1,10 +1,14 @@
 // Verlet list with a skin. Rows are full (each pair in both rows) and sorted by partner index, so
 // the list (and every force sum) is the same on every backend and thread count. Each pair is
-// *owned* by its lower index: row i's slots k >= half(i) hold the partners j > i. The force kernel
-// evaluates a contact once, in its owner's slot, where its tangential spring lives (the other
-// slot's spring stays zero) and where it leaves the partner's share (pair_fx, pair_fy, pair_tj);
-// the partner collects it through reverse(i, k) = the slot of i in row j, for k < half(i).
-// No atomics on any backend: every particle writes only its own row and its own force.
+// *owned* by its lower index: row i's slots k >= first_owned(i) hold the partners j > i. The force
+// kernel evaluates a contact once, in its owner's slot, where its tangential spring lives (the other
+// slot's spring stays zero). The gather kernel (kernels/forces.hpp) leaves the partner's share in
+// the slot (pair_fx, pair_fy, pair_tj; allocated only when `shares` is set) and the partner
+// collects it through reverse(i, k) = the slot of i in row j, for k < first_owned(i).
+// Stripes (for the newton kernel): the cell rows of the build cut into an even number of stripes
+// of at least two rows each, so a particle's partners lie in its own stripe or a next one;
+// stripe_order lists the particles stripe by stripe (by cell, then by index).
+// No atomics on any backend.
 // Capacity per row is fixed; an overflow is detected by a reduction and the build is retried with
 // a larger capacity, so no pair is ever dropped; a capacity far above the longest row shrinks.
 #pragma once
@@ -20,29 +24,34 @@ struct NeighborList {
   using memory_space = typename ExecSpace::memory_space;
   int capacity = 16;
   double skin = 0.3;
+  bool shares = true;  // allocate the gather kernel's share slots (and reverse)
   Kokkos::View<int*, memory_space> count;
-  Kokkos::View<int*, memory_space> half;        // first slot of row i whose partner j > i
+  Kokkos::View<int*, memory_space> first_owned;  // first slot of row i whose partner j > i
   Kokkos::View<int**, memory_space> neighbors;
-  Kokkos::View<int**, memory_space> reverse;    // for k < half(i): slot of i in row nb(i, k)
+  Kokkos::View<int**, memory_space> reverse;     // for k < first_owned(i): slot of i in row nb(i, k)
   Kokkos::View<double**, memory_space> spring_x, spring_y;         // owner slots only
   Kokkos::View<double**, memory_space> pair_fx, pair_fy, pair_tj;  // owner slots: the partner's share
+  int stripes = 0;                                 // even, >= 2; 0: too few cell rows (gather only)
+  Kokkos::View<int*, memory_space> stripe_order;   // particles, stripe by stripe
+  Kokkos::View<int*, memory_space> stripe_offset;  // stripe s: stripe_order[offset(s), offset(s+1))
 
   void allocate(int n) {
     count = Kokkos::View<int*, memory_space>("sheardem::Neighbor::count", n);
-    half = Kokkos::View<int*, memory_space>("sheardem::Neighbor::half", n);
+    first_owned = Kokkos::View<int*, memory_space>("sheardem::Neighbor::first_owned", n);
     neighbors = Kokkos::View<int**, memory_space>("sheardem::Neighbor::neighbors", n, capacity);
-    reverse = Kokkos::View<int**, memory_space>("sheardem::Neighbor::reverse", n, capacity);
     spring_x = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_x", n, capacity);
     spring_y = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_y", n, capacity);
-    pair_fx = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fx", n, capacity);
-    pair_fy = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fy", n, capacity);
-    pair_tj = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_tj", n, capacity);
+    const int share_cap = shares ? capacity : 0;
+    reverse = Kokkos::View<int**, memory_space>("sheardem::Neighbor::reverse", n, share_cap);
+    pair_fx = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fx", n, share_cap);
+    pair_fy = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fy", n, share_cap);
+    pair_tj = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_tj", n, share_cap);
   }
 
   // Pairs with |r_ij| < r_i + r_j + skin. Springs are left zero (ContactHistory restores them).
   void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
     const int n = sys.n;
-    if (count.extent(0) != std::size_t(n)) allocate(n);
+    if (count.extent(0) != std::size_t(n) || reverse.extent(1) != std::size_t(shares ? capacity : 0)) allocate(n);
     for (;;) {
       const int needed = fill(sys, cells, box);
       if (needed > capacity) {
@@ -57,6 +66,29 @@ struct NeighborList {
     sort_rows(n);
     if (link_halves(n) != 0)
       throw std::logic_error("sheardem: the neighbour list is not symmetric (a pair is in one row only)");
+    make_stripes(cells);
+  }
+
+  // Cut the nc cell rows into an even number of stripes of >= 2 rows (stripe s: rows
+  // [s nc / S, (s+1) nc / S)); the cells are row-major and sorted within, so a stripe is one
+  // range of cells.particles. Fewer than 4 rows: no stripes.
+  void make_stripes(const CellList<ExecSpace>& cells) {
+    const int nc = cells.nc;
+    stripes = 2 * (nc / 4);
+    if (stripes < 2) {
+      stripes = 0;
+      return;
+    }
+    if (stripe_order.extent(0) != cells.particles.extent(0))
+      stripe_order = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_order", cells.particles.extent(0));
+    Kokkos::deep_copy(stripe_order, cells.particles);
+    stripe_offset = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_offset", stripes + 1);
+    auto off = stripe_offset;
+    auto cell_off = cells.offset;
+    const int S = stripes;
+    Kokkos::parallel_for(
+        "sheardem::Neighbor::stripes", Kokkos::RangePolicy<ExecSpace>(0, S + 1),
+        KOKKOS_LAMBDA(const int s) { off(s) = cell_off((s * nc / S) * nc); });
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)
@@ -141,13 +173,14 @@ struct NeighborList {
         });
   }
 
-  // half(i) and reverse(i, k): rows are sorted, so both are searches in short sorted rows.
+  // first_owned(i) and reverse(i, k) (with shares): rows are sorted, so both are searches in short sorted rows.
   // Returns the number of slots whose partner row lacks i (0 unless the list is not symmetric).
   int link_halves(int n) {
     auto count_ = count;
     auto nb = neighbors;
-    auto h = half;
+    auto h = first_owned;
     auto rev = reverse;
+    const bool link = shares;
     int missing = 0;
     Kokkos::parallel_reduce(
         "sheardem::Neighbor::link_halves", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i, int& bad) {
@@ -161,7 +194,7 @@ struct NeighborList {
               if (nb(j, mid) < i) lo = mid + 1;
               else hi = mid;
             }
-            rev(i, k) = lo;
+            if (link) rev(i, k) = lo;
             if (lo >= count_(j) || nb(j, lo) != i) ++bad;
           }
           h(i) = k;

@@ -1,5 +1,5 @@
 // `sheardem bench [DECK] [--n 2048,8192] [--warm K] [--steps K] [--set k=v]... [--json F]
-//                 [--lammps-input DIR] [--no-spectrum] [--no-output]`
+//                 [--lammps-input DIR] [--force-kernel gather|newton] [--no-spectrum] [--no-output]`
 // Speed of the sheared scene of a deck (default inputs/quick.toml's scene): see src/stages/bench.hpp.
 #include <fmt/format.h>
 
@@ -33,6 +33,9 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("--set", st->overrides, "override a deck value: section.key=value (repeatable)");
   app->add_option("--json", st->opt.json, "write the results as JSON to this file");
   app->add_option("--lammps-input", st->opt.lammps_dir, "write the LAMMPS peer input in.N<N>.lmp per N to this folder");
+  app->add_option("--force-kernel", st->opt.force_kernel,
+                  "force kernel shape: gather (GPU shape) or newton (host); default: the backend's")
+      ->check(CLI::IsMember({"gather", "newton"}));
   app->add_flag("--no-spectrum", st->no_spectrum, "do not time spectrum samples");
   app->add_flag("--no-output", st->no_output, "do not time snapshot and checkpoint writes");
   Command c;

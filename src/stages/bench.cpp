@@ -37,7 +37,8 @@ double device_bytes(Simulation<ExecSpace>& sim) {
   const auto& h = sim.history();
   return view_bytes(s.id, s.species, s.diameter, s.x, s.y, s.vx, s.vy, s.omega, s.fx, s.fy, s.torque, s.drx, s.dry,
                     s.cumulative, s.instant) +
-         view_bytes(l.count, l.half, l.neighbors, l.reverse, l.spring_x, l.spring_y, l.pair_fx, l.pair_fy, l.pair_tj) +
+         view_bytes(l.count, l.first_owned, l.neighbors, l.reverse, l.spring_x, l.spring_y, l.pair_fx, l.pair_fy, l.pair_tj,
+                    l.stripe_order, l.stripe_offset) +
          view_bytes(h.count, h.partner, h.sx, h.sy);
 }
 
@@ -48,6 +49,8 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
   r.backend = backend;
   r.threads = ExecSpace().concurrency();
   Simulation<ExecSpace> sim(p);
+  if (opt.force_kernel == "gather") sim.use_force_kernel(ForceKernel::gather);
+  if (opt.force_kernel == "newton") sim.use_force_kernel(ForceKernel::newton);
   sim.initialize();
   const std::int64_t every = p.output.timeseries_every > 0 ? p.output.timeseries_every : 1000;
   auto advance = [&](std::int64_t steps) {  // the production loop's work, output excluded

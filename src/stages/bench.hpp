@@ -18,6 +18,7 @@ struct BenchOptions {
   bool output = true;               // time a snapshot and a checkpoint write
   std::string json;                 // write the rows here as JSON (optional)
   std::string lammps_dir;           // write the LAMMPS peer input for each N here (optional)
+  std::string force_kernel;         // "gather" or "newton" (kernels/forces.hpp); empty: the backend's
   bool quiet = false;
 };
 

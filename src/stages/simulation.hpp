@@ -41,6 +41,7 @@ class Simulation {
     law_ = ContactLaw{p.contact.k_n, p.contact.eta_n, p.contact.k_t, p.contact.eta_t, p.contact.mu};
     iopt_ = IntegratorOptions{p.run.dt, p.shear.rate, p.shear.sllod, p.contact.rotation};
     list_.skin = p.run.skin;
+    list_.shares = kernel_ == ForceKernel::gather;
     cutoff_ = p.system.d_large + p.run.skin;
     cells_.setup(box_.L, cutoff_);
   }
@@ -72,7 +73,7 @@ class Simulation {
   // references of the budget.
   void begin_shear() {
     if (!list_valid_) rebuild();
-    compute_forces(sys_, list_, box_, law_, ForceOptions{0.0, 0.0, false, true});
+    compute_forces(sys_, list_, box_, law_, ForceOptions::state(), kernel_);
     const Totals t = reduce_totals(sys_, true);
     energy_ = EnergyBudget{};
     energy_.kinetic0 = kinetic_energy(t);
@@ -83,9 +84,8 @@ class Simulation {
   void step(bool tally_instant = false) {
     const double dgamma = p_.shear.rate * p_.run.dt;
     Lap<ExecSpace> lap(profile_);                       // (bench only: stage times)
-    kick(sys_, iopt_);                                  // c(t + dt/2)
     box_.advance(dgamma);                               // Lees-Edwards offset at t + dt
-    const double max_dr2 = drift(sys_, box_, iopt_);    // r(t + dt); the one value read back
+    const double max_dr2 = kick_drift(sys_, box_, iopt_);  // c(t + dt/2), r(t + dt); the one value read back
     if (!(max_dr2 < 1e299)) fail("a position or velocity is not finite");
     lap(&StageTimes::integrate);
     dgamma_since_rebuild_ += dgamma;
@@ -94,7 +94,7 @@ class Simulation {
       lap.reset();
     }
     compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies
-                   ForceOptions{p_.run.dt, dgamma, p_.output.energy_budget, tally_instant});
+                   ForceOptions::step(p_.run.dt, dgamma, p_.output.energy_budget, tally_instant), kernel_);
     lap(&StageTimes::forces);
     kick(sys_, iopt_);                                  // c(t + dt)
     lap(&StageTimes::integrate);
@@ -130,6 +130,15 @@ class Simulation {
   }
 
   void request_rebuild() { force_rebuild_ = true; }
+
+  // The shape of the force kernel (forces.hpp; the backend's default unless a test or the bench
+  // asks for the other); a built list is rebuilt at once (springs kept) for its slots.
+  void use_force_kernel(ForceKernel k) {
+    kernel_ = k;
+    list_.shares = k == ForceKernel::gather;
+    if (list_valid_) rebuild();
+  }
+  ForceKernel force_kernel() const { return kernel_; }
 
   // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
   void set_profile(StageTimes* t) { profile_ = t; }
@@ -185,7 +194,7 @@ class Simulation {
     std::int64_t it = 0;
     rebuild();
     for (; it < p_.system.relax_steps; ++it) {
-      compute_forces(sys_, list_, box_, soft, ForceOptions{0.0, 0.0, false, false});
+      compute_forces(sys_, list_, box_, soft, ForceOptions::forces_only(), kernel_);
       if (it % 100 == 0 && max_overlap(sys_, list_, box_) < p_.system.relax_overlap) break;
       const double max_dr2 = descend(sys_, box_, alpha, cap);
       if (!(max_dr2 < 1e299)) fail("relaxation produced a non-finite position");
@@ -217,6 +226,7 @@ class Simulation {
   std::int64_t step_ = 0, rebuilds_ = 0, relax_steps_done_ = 0;
   bool force_rebuild_ = false, list_valid_ = false, history_loaded_ = false;
   StageTimes* profile_ = nullptr;
+  ForceKernel kernel_ = default_force_kernel<ExecSpace>();
 };
 
 }  // namespace sheardem

@@ -28,7 +28,7 @@ Springs springs_by_pair(Simulation<Exec>& sim) {
   const auto& list = sim.neighbors();
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.system().id);
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
-  auto half = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.half);
+  auto half = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.first_owned);
   auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbors);
   auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_x);
   auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_y);
@@ -59,7 +59,7 @@ void expect_same_springs(const Springs& a, const Springs& b, const char* what) {
 
 ById forces_by_id(Simulation<Exec>& sim) {
   // dt = 0: springs are not advanced, only evaluated
-  compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions{0.0, 0.0, false, true});
+  compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions::state());
   ById out;
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.system().id);
   const auto fx = test::host_vector(sim.system().fx), fy = test::host_vector(sim.system().fy);

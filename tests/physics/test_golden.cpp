@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <tuple>
@@ -75,11 +76,12 @@ struct Golden {
   std::uint64_t state, budget;
 };
 
-Golden golden_run(const std::string& extra = "") {
+Golden golden_run(ForceKernel kernel) {
   const Params p = test::deck(
       "[system]\nn_particles = 400\nphi = 0.84\nrelax_steps = 600\nseed = 7\n[shear]\nrate = 2.5e-3\n"
-      "[run]\ndt = 0.02\nreorder_every = 2\n" + extra);
+      "[run]\ndt = 0.02\nreorder_every = 2\n");
   Simulation<Exec> sim(p);
+  sim.use_force_kernel(kernel);
   sim.initialize();
   for (int s = 1; s <= 1500; ++s) {
     sim.step(s % 100 == 0);
@@ -91,15 +93,87 @@ Golden golden_run(const std::string& extra = "") {
 
 // recorded on main at aecd696 (before the rest of #13 and the kernels of #15)
 constexpr std::uint64_t kGatherState = 0xcea7a77c667d373full, kGatherBudgetSerial = 0x6fc0af1df2a02ff4ull;
+// recorded when the newton kernel came (#15): its own summation order
+constexpr std::uint64_t kNewtonState = 0x0b83cfa66c7438c3ull, kNewtonBudgetSerial = 0x6bb2fdce69c4a1a3ull;
 
 TEST(Golden, GatherKernelTrajectoryUnchanged) {
-  const Golden got = golden_run();
+  const Golden got = golden_run(ForceKernel::gather);
   RecordProperty("state_digest", std::to_string(got.state));
   EXPECT_EQ(got.state, kGatherState) << std::hex << "state digest 0x" << got.state << " (recorded 0x" << kGatherState
                                      << ")";
-  if (std::string(SHEARDEM_TEST_BACKEND) == "Serial")
+  if (std::string(SHEARDEM_TEST_BACKEND) == "Serial") {
     EXPECT_EQ(got.budget, kGatherBudgetSerial)
         << std::hex << "budget digest 0x" << got.budget << " (recorded 0x" << kGatherBudgetSerial << ")";
+  }
+}
+
+TEST(Golden, NewtonKernelTrajectoryUnchanged) {
+  const Golden got = golden_run(ForceKernel::newton);
+  RecordProperty("state_digest", std::to_string(got.state));
+  EXPECT_EQ(got.state, kNewtonState) << std::hex << "state digest 0x" << got.state << " (recorded 0x" << kNewtonState
+                                     << ")";
+  if (std::string(SHEARDEM_TEST_BACKEND) == "Serial") {
+    EXPECT_EQ(got.budget, kNewtonBudgetSerial)
+        << std::hex << "budget digest 0x" << got.budget << " (recorded 0x" << kNewtonBudgetSerial << ")";
+  }
+}
+
+template <class V>
+auto copy_of(const V& v) {
+  auto h = Kokkos::create_mirror(Kokkos::HostSpace(), v);  // a copy, also of a host View
+  Kokkos::deep_copy(h, v);
+  return h;
+}
+
+// The two shapes on one sheared state (same list, same springs): every pair term is the same
+// arithmetic, so the springs and the owners' tallies agree bitwise; the forces are the same
+// terms added in another order, so they agree to rounding.
+TEST(Golden, NewtonAndGatherGiveTheSameForces) {
+  const Params p = test::deck(
+      "[system]\nn_particles = 2000\nphi = 0.84\nrelax_steps = 600\nseed = 3\n[shear]\nrate = 2.5e-3\n"
+      "[run]\ndt = 0.02\nreorder_every = 0\n");
+  Simulation<Exec> sim(p);
+  sim.use_force_kernel(ForceKernel::gather);
+  sim.initialize();
+  for (int s = 0; s < 300; ++s) sim.step();
+  ASSERT_GE(sim.neighbors().stripes, 4);
+  auto& sys = sim.system();
+  auto& list = sim.neighbors();
+  const auto sx0 = copy_of(list.spring_x), sy0 = copy_of(list.spring_y);
+  const auto cum0 = copy_of(sys.cumulative);
+  const auto opt = ForceOptions::step(p.run.dt, p.shear.rate * p.run.dt, true, true);
+  struct Result {
+    decltype(copy_of(sys.fx)) fx, fy, tq;
+    decltype(copy_of(list.spring_x)) sx, sy;
+    decltype(copy_of(sys.cumulative)) cum;
+    decltype(copy_of(sys.instant)) ins;
+  };
+  auto run = [&](ForceKernel k) {
+    Kokkos::deep_copy(list.spring_x, sx0);
+    Kokkos::deep_copy(list.spring_y, sy0);
+    Kokkos::deep_copy(sys.cumulative, cum0);
+    compute_forces(sys, list, sim.box(), sim.law(), opt, k);
+    return Result{copy_of(sys.fx), copy_of(sys.fy), copy_of(sys.torque), copy_of(list.spring_x),
+                  copy_of(list.spring_y), copy_of(sys.cumulative), copy_of(sys.instant)};
+  };
+  const Result g = run(ForceKernel::gather), nw = run(ForceKernel::newton);
+  double fmax = 0, tmax = 0, worst_f = 0, worst_t = 0;
+  for (int i = 0; i < sys.n; ++i) {
+    fmax = std::max({fmax, std::abs(g.fx(i)), std::abs(g.fy(i))});
+    tmax = std::max(tmax, std::abs(g.tq(i)));
+    worst_f = std::max({worst_f, std::abs(g.fx(i) - nw.fx(i)), std::abs(g.fy(i) - nw.fy(i))});
+    worst_t = std::max(worst_t, std::abs(g.tq(i) - nw.tq(i)));
+    for (int c = 0; c < int(g.cum.extent(1)); ++c) ASSERT_EQ(g.cum(i, c), nw.cum(i, c)) << "particle " << i;
+    for (int c = 0; c < int(g.ins.extent(1)); ++c) ASSERT_EQ(g.ins(i, c), nw.ins(i, c)) << "particle " << i;
+    for (int k = 0; k < int(g.sx.extent(1)); ++k) {
+      ASSERT_EQ(g.sx(i, k), nw.sx(i, k));
+      ASSERT_EQ(g.sy(i, k), nw.sy(i, k));
+    }
+  }
+  ASSERT_GT(fmax, 0.0);
+  EXPECT_LE(worst_f, 1e-13 * fmax);
+  EXPECT_LE(worst_t, 1e-13 * tmax);
+  RecordProperty("max_force_difference_over_max_force", std::to_string(worst_f / fmax));
 }
 
 }  // namespace

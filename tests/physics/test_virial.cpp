@@ -100,7 +100,7 @@ TEST(Virial, ReportedStressEqualsHostPairSumAcrossTheLeesEdwardsBoundary) {
   sim.rebuild();                              // reorder_every = 0: the order stays h's
   ASSERT_TRUE(sim.law().frictional());
   // one force evaluation as a step does it (springs advanced by dt from zero), instant tallies on
-  compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions{p.run.dt, 0.0, false, true});
+  compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions::step(p.run.dt, 0.0, false, true));
   const Totals t = reduce_totals(sim.system(), false);
 
   const HostSums s = host_pair_sum(h, sim.box(), sim.law(), p.run.dt, sim.system().mass);
