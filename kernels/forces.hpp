@@ -260,6 +260,119 @@ void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
       });
 }
 
+// newton, vectorized (host, no instant tallies): per stripe, (a) the law on every owner slot of
+// the stripe in one SIMD loop (no branch: separated pairs give zeros, kernels/../physics/
+// contact_law.hpp), values left in the slot scratch; (b) the same sums as newton_pair_forces, in
+// the same order. Adding a separated pair's zeros changes no bit, so (a)+(b) = newton_pair_forces.
+template <class ExecSpace, bool Cumulative>
+void newton_vector_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
+                               const ContactLaw& law, const ForceOptions& opt, int colour) {
+  auto fx = sys.fx;
+  auto fy = sys.fy;
+  auto tq = sys.torque;
+  auto cum = sys.cumulative;
+  auto order = list.stripe_order;
+  auto offset = list.stripe_offset;
+  auto begin = list.owned_begin;
+  const double* x_ = sys.x.data();
+  const double* y_ = sys.y.data();
+  const double* vx_ = sys.vx.data();
+  const double* vy_ = sys.vy.data();
+  const double* w_ = sys.omega.data();
+  const double* d_ = sys.diameter.data();
+  const int* si_ = list.slot_i.data();
+  const int* sj_ = list.slot_j.data();
+  const int* sq_ = list.slot_q.data();
+  double* lsx_ = list.spring_x.data();
+  double* lsy_ = list.spring_y.data();
+  double* ofx_ = list.slot_fx.data();
+  double* ofy_ = list.slot_fy.data();
+  double* oti_ = list.slot_ti.data();
+  double* otj_ = list.slot_tj.data();
+  double* owork_ = list.slot_work.data();
+  double* odn_ = list.slot_dn.data();
+  double* odt_ = list.slot_dt.data();
+  double* ods_ = list.slot_ds.data();
+  const Box b_ = box;
+  const ContactLaw cl_ = law;
+  const double dt_ = opt.dt, dgamma_ = opt.dgamma;
+  Kokkos::parallel_for(
+      "sheardem::Force::newton_vector", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
+      [=](const int half_stripe) {
+        const int s = 2 * half_stripe + colour;
+        const int p0 = offset(s), p1 = offset(s + 1);
+        const int t0 = begin(p0), t1 = begin(p1);
+        // locals, so that the loop's stores cannot be taken to change them
+        const double *__restrict x = x_, *__restrict y = y_, *__restrict vx = vx_, *__restrict vy = vy_;
+        const double *__restrict w = w_, *__restrict d = d_;
+        const int *__restrict si = si_, *__restrict sj = sj_, *__restrict sq = sq_;
+        double *__restrict lsx = lsx_, *__restrict lsy = lsy_;
+        double *__restrict ofx = ofx_, *__restrict ofy = ofy_, *__restrict oti = oti_, *__restrict otj = otj_;
+        double *__restrict owork = owork_, *__restrict odn = odn_, *__restrict odt = odt_, *__restrict ods = ods_;
+        const Box b = b_;
+        const ContactLaw cl = cl_;
+        const double dt = dt_, dgamma = dgamma_;
+#pragma omp simd
+        for (int t = t0; t < t1; ++t) {
+          const int i = si[t], j = sj[t], q = sq[t];
+          ContactInput in;
+          in.dx = x[i] - x[j];
+          in.dy = y[i] - y[j];
+          b.minimum_image(in.dx, in.dy);
+          in.ri = 0.5 * d[i];
+          in.rj = 0.5 * d[j];
+          in.sx = lsx[q];
+          in.sy = lsy[q];
+          in.dvx = (vx[i] - vx[j]) + b.rate * in.dy;
+          in.dvy = vy[i] - vy[j];
+          in.wi = w[i];
+          in.wj = w[j];
+          const ContactOutput c = cl.evaluate(in, dt);
+          lsx[q] = c.sx;
+          lsy[q] = c.sy;
+          ofx[t] = c.fx;
+          ofy[t] = c.fy;
+          oti[t] = c.ti;
+          otj[t] = c.tj;
+          if constexpr (Cumulative) {
+            const double work = dgamma * in.dy * c.fx;  // (zero when apart: c.fx = 0)
+            owork[t] = work;
+            odn[t] = c.diss_normal;
+            odt[t] = c.diss_tangential;
+            ods[t] = c.diss_sliding;
+          }
+        }
+        for (int p = p0; p < p1; ++p) {
+          const int i = order(p);
+          double f_x = 0.0, f_y = 0.0, t = 0.0, work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
+          for (int u = begin(p); u < begin(p + 1); ++u) {
+            const int j = sj[u];
+            if constexpr (Cumulative) dtan += odt[u];
+            f_x += ofx[u];
+            f_y += ofy[u];
+            t += oti[u];
+            if constexpr (Cumulative) {
+              work -= owork[u];
+              dn += odn[u];
+              dsl += ods[u];
+            }
+            fx(j) -= ofx[u];
+            fy(j) -= ofy[u];
+            tq(j) += otj[u];
+          }
+          fx(i) += f_x;
+          fy(i) += f_y;
+          tq(i) += t;
+          if constexpr (Cumulative) {
+            cum(i, tally::shear_work) += work;
+            cum(i, tally::diss_normal) += dn;
+            cum(i, tally::diss_tangential) += dtan;
+            cum(i, tally::diss_sliding) += dsl;
+          }
+        }
+      });
+}
+
 // F = 0 and T = 0 (the newton kernel adds into them), one pass
 template <class ExecSpace>
 void clear_forces(const System<ExecSpace>& sys) {
@@ -279,8 +392,10 @@ void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpac
                        const ContactLaw& law, const ForceOptions& opt, ForceKernel kernel) {
   if (kernel == ForceKernel::newton && list.stripes >= 2) {
     clear_forces(sys);
-    newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, 0);
-    newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, 1);
+    for (int colour = 0; colour < 2; ++colour) {
+      if constexpr (!Instant) newton_vector_pair_forces<ExecSpace, Cumulative>(sys, list, box, law, opt, colour);
+      else newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour);
+    }
     return;
   }
   compute_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt);

@@ -13,6 +13,7 @@
 // a larger capacity, so no pair is ever dropped; a capacity far above the longest row shrinks.
 #pragma once
 #include <stdexcept>
+#include <string>
 
 #include "kernels/binning.hpp"
 #include "system/system.hpp"
@@ -34,6 +35,12 @@ struct NeighborList {
   int stripes = 0;                                 // even, >= 2; 0: too few cell rows (gather only)
   Kokkos::View<int*, memory_space> stripe_order;   // particles, stripe by stripe
   Kokkos::View<int*, memory_space> stripe_offset;  // stripe s: stripe_order[offset(s), offset(s+1))
+  // The owner slots flat, in stripe order (particle stripe_order(p) owns slots
+  // [owned_begin(p), owned_begin(p + 1))): slot t is row slot_i(t)'s slot k = slot_q(t) - i capacity,
+  // partner slot_j(t). The host's vector kernel walks them (kernels/forces.hpp).
+  Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
+  // that kernel's scratch, one value per owner slot: force and torques of the pair, its tallies
+  Kokkos::View<double*, memory_space> slot_fx, slot_fy, slot_ti, slot_tj, slot_work, slot_dn, slot_dt, slot_ds;
 
   void allocate(int n) {
     count = Kokkos::View<int*, memory_space>("sheardem::Neighbor::count", n);
@@ -89,6 +96,56 @@ struct NeighborList {
     Kokkos::parallel_for(
         "sheardem::Neighbor::stripes", Kokkos::RangePolicy<ExecSpace>(0, S + 1),
         KOKKOS_LAMBDA(const int s) { off(s) = cell_off((s * nc / S) * nc); });
+    flatten_owned_slots();
+  }
+
+  void flatten_owned_slots() {
+    const int n = int(stripe_order.extent(0));
+    auto order = stripe_order;
+    auto count_ = count;
+    auto first = first_owned;
+    auto nb = neighbors;
+    if (owned_begin.extent(0) != std::size_t(n + 1))
+      owned_begin = Kokkos::View<int*, memory_space>("sheardem::Neighbor::owned_begin", n + 1);
+    auto begin = owned_begin;
+    Kokkos::parallel_scan(
+        "sheardem::Neighbor::owned_scan", Kokkos::RangePolicy<ExecSpace>(0, n + 1),
+        KOKKOS_LAMBDA(const int p, int& sum, const bool final) {
+          if (final) begin(p) = sum;
+          if (p < n) sum += count_(order(p)) - first(order(p));
+        });
+    int total = 0;
+    Kokkos::deep_copy(total, Kokkos::subview(begin, n));
+    if (slot_i.extent(0) < std::size_t(total)) {
+      const int m = total + total / 8;  // room to grow a little before the next reallocation
+      auto make = [m](const char* label) { return Kokkos::View<int*, memory_space>(std::string(label), m); };
+      auto make_d = [m](const char* label) { return Kokkos::View<double*, memory_space>(std::string(label), m); };
+      slot_i = make("sheardem::Neighbor::slot_i");
+      slot_j = make("sheardem::Neighbor::slot_j");
+      slot_q = make("sheardem::Neighbor::slot_q");
+      slot_fx = make_d("sheardem::Neighbor::slot_fx");
+      slot_fy = make_d("sheardem::Neighbor::slot_fy");
+      slot_ti = make_d("sheardem::Neighbor::slot_ti");
+      slot_tj = make_d("sheardem::Neighbor::slot_tj");
+      slot_work = make_d("sheardem::Neighbor::slot_work");
+      slot_dn = make_d("sheardem::Neighbor::slot_dn");
+      slot_dt = make_d("sheardem::Neighbor::slot_dt");
+      slot_ds = make_d("sheardem::Neighbor::slot_ds");
+    }
+    auto si = slot_i;
+    auto sj = slot_j;
+    auto sq = slot_q;
+    const int cap = capacity;
+    Kokkos::parallel_for(
+        "sheardem::Neighbor::owned_fill", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int p) {
+          const int i = order(p);
+          int t = begin(p);
+          for (int k = first(i); k < count_(i); ++k, ++t) {
+            si(t) = i;
+            sj(t) = nb(i, k);
+            sq(t) = i * cap + k;
+          }
+        });
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)

@@ -46,70 +46,75 @@ struct ContactOutput {
 struct ContactLaw {
   double k_n = 0, eta_n = 0, k_t = 0, eta_t = 0, mu = 0;
 
-  KOKKOS_INLINE_FUNCTION bool frictional() const { return mu > 0.0 && (k_t > 0.0 || eta_t > 0.0); }
+  // (& and |, not && and ||: no branch in a vector loop)
+  KOKKOS_INLINE_FUNCTION bool frictional() const { return (mu > 0.0) & ((k_t > 0.0) | (eta_t > 0.0)); }
 
+  // Written without branches on the pair (every value is computed, the separated and sliding
+  // cases are selected at the end) so that a loop over pairs vectorizes (kernels/forces.hpp);
+  // a selected value is the same arithmetic as a branch would do, bit for bit.
   KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, double dt) const {
-    ContactOutput out;  // every field is set on each path (no zero-fill of the whole struct)
+    ContactOutput out;
     const double rsum = in.ri + in.rj;
     const double r2 = in.dx * in.dx + in.dy * in.dy;
-    if (r2 >= rsum * rsum) {
-      // separated: the spring is cleared, its energy is lost
-      out.touching = out.sliding = false;
-      out.fx = out.fy = out.ti = out.tj = out.sx = out.sy = out.fn = out.xi = out.vn = 0.0;
-      out.diss_normal = out.diss_sliding = 0.0;
-      out.diss_tangential = 0.5 * k_t * (in.sx * in.sx + in.sy * in.sy);
-      return out;
-    }
-    out.touching = true;
-    out.sliding = false;
+    const bool touching = r2 < rsum * rsum;
     const double r = kmath::sqrt(r2);
     const double inv_r = 1.0 / r;
     const double nx = in.dx * inv_r, ny = in.dy * inv_r;  // from j to i
-    out.xi = rsum - r;
+    const double xi = rsum - r;
     // velocity of i's contact point relative to j's: dv - (ri wi + rj wj) t, t = z x n
     const double wsum = in.ri * in.wi + in.rj * in.wj;
     const double vcx = in.dvx + wsum * ny;
     const double vcy = in.dvy - wsum * nx;
-    out.vn = in.dvx * nx + in.dvy * ny;
-    out.fn = k_n * out.xi - eta_n * out.vn;
-    out.diss_normal = eta_n * out.vn * out.vn * dt;
-    double fx = out.fn * nx, fy = out.fn * ny;
-    out.sx = out.sy = out.ti = out.tj = out.diss_tangential = out.diss_sliding = 0.0;
-    if (frictional()) {
-      const double vcn = vcx * nx + vcy * ny;
-      const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny;
-      double sx = in.sx + vtx * dt, sy = in.sy + vty * dt;
-      const double sn = sx * nx + sy * ny;
-      sx -= sn * nx;
-      sy -= sn * ny;
-      const double e_old = 0.5 * k_t * (in.sx * in.sx + in.sy * in.sy);
-      double ftx = -k_t * sx - eta_t * vtx, fty = -k_t * sy - eta_t * vty;
-      const double ft2 = ftx * ftx + fty * fty;
-      const double cap = mu * kmath::fabs(out.fn);
-      if (ft2 > cap * cap) {
-        const double scale = cap / kmath::sqrt(ft2);
-        ftx *= scale;
-        fty *= scale;
-        if (k_t > 0.0) {
-          sx = -(ftx + eta_t * vtx) / k_t;
-          sy = -(fty + eta_t * vty) / k_t;
-        }
-        out.sliding = true;
-      }
-      // work done on the contact by the relative motion minus the change of spring energy
-      out.diss_tangential = -(ftx * vtx + fty * vty) * dt - (0.5 * k_t * (sx * sx + sy * sy) - e_old);
-      if (out.sliding) out.diss_sliding = out.diss_tangential;
-      out.sx = sx;
-      out.sy = sy;
-      fx += ftx;
-      fy += fty;
-      // torque on i from f_t at its contact point -ri n: (-ri n) x f_t
-      const double nxft = nx * fty - ny * ftx;
-      out.ti = -in.ri * nxft;
-      out.tj = -in.rj * nxft;  // (rj n) x (-f_t) at j's contact point
-    }
-    out.fx = fx;
-    out.fy = fy;
+    const double vn = in.dvx * nx + in.dvy * ny;
+    const double fn = k_n * xi - eta_n * vn;
+    double fx = fn * nx, fy = fn * ny;
+    // friction, computed for every law and kept only by a frictional one (a branch here would
+    // stop the vector loop)
+    const bool fr = frictional();
+    const double vcn = vcx * nx + vcy * ny;
+    const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny;
+    double sx = in.sx + vtx * dt, sy = in.sy + vty * dt;
+    const double sn = sx * nx + sy * ny;
+    sx -= sn * nx;
+    sy -= sn * ny;
+    const double e_old = 0.5 * k_t * (in.sx * in.sx + in.sy * in.sy);
+    double ftx = -k_t * sx - eta_t * vtx, fty = -k_t * sy - eta_t * vty;
+    const double ft2 = ftx * ftx + fty * fty;
+    const double cap = mu * kmath::fabs(fn);
+    const bool sliding = fr & (ft2 > cap * cap);
+    // sliding: f_t scaled to magnitude mu |f_n|, the spring reset to what gives that force
+    const double scale = cap / kmath::sqrt(ft2);  // (used only when sliding)
+    const double ftx_s = ftx * scale, fty_s = fty * scale;
+    ftx = sliding ? ftx_s : ftx;
+    fty = sliding ? fty_s : fty;
+    const double kt = k_t > 0.0 ? k_t : 1.0;  // (k_t = 0: no spring to reset)
+    const double reset_x = -(ftx + eta_t * vtx) / kt, reset_y = -(fty + eta_t * vty) / kt;
+    sx = sliding & (k_t > 0.0) ? reset_x : sx;
+    sy = sliding & (k_t > 0.0) ? reset_y : sy;
+    // work done on the contact by the relative motion minus the change of spring energy
+    const double diss_t = -(ftx * vtx + fty * vty) * dt - (0.5 * k_t * (sx * sx + sy * sy) - e_old);
+    const double fx_t = fx + ftx, fy_t = fy + fty;  // (every arm of a select is a value: no
+    fx = fr ? fx_t : fx;                             //  arithmetic under a condition)
+    fy = fr ? fy_t : fy;
+    // torque on i from f_t at its contact point -ri n: (-ri n) x f_t; on j: (rj n) x (-f_t)
+    const double nxft = nx * fty - ny * ftx;
+    const double ti = -in.ri * nxft, tj = -in.rj * nxft;
+    // separated: no force, the spring is cleared and its energy is lost
+    out.touching = touching;
+    out.sliding = touching & sliding;
+    out.fx = touching ? fx : 0.0;
+    out.fy = touching ? fy : 0.0;
+    out.ti = touching & fr ? ti : 0.0;
+    out.tj = touching & fr ? tj : 0.0;
+    out.sx = touching & fr ? sx : 0.0;
+    out.sy = touching & fr ? sy : 0.0;
+    out.fn = touching ? fn : 0.0;
+    out.xi = touching ? xi : 0.0;
+    out.vn = touching ? vn : 0.0;
+    const double diss_n = eta_n * vn * vn * dt;
+    out.diss_normal = touching ? diss_n : 0.0;
+    out.diss_tangential = touching ? (fr ? diss_t : 0.0) : e_old;
+    out.diss_sliding = out.sliding ? diss_t : 0.0;
     return out;
   }
 };

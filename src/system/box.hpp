@@ -14,14 +14,12 @@ struct Box {
 
   // Minimum-image separation r_i - r_j; dy crosses the y boundary with the LE shift of x.
   // Written so that swapping i and j gives exactly the negated vector (springs stay antisymmetric).
+  // No branch (a loop over pairs vectorizes): the image shift is a select, the same bits as
+  // dy -= L, dx -= offset (and the mirror case).
   KOKKOS_INLINE_FUNCTION void minimum_image(double& dx, double& dy) const {
-    if (dy > 0.5 * L) {
-      dy -= L;
-      dx -= offset;
-    } else if (dy < -0.5 * L) {
-      dy += L;
-      dx += offset;
-    }
+    const double shift = dy > 0.5 * L ? -1.0 : (dy < -0.5 * L ? 1.0 : 0.0);
+    dy = shift != 0.0 ? dy + shift * L : dy;
+    dx = shift != 0.0 ? dx + shift * offset : dx;
     dx -= L * nearest_integer(dx * (1.0 / L));  // 1/L: hoisted out of the callers' loops
   }
 

@@ -91,10 +91,13 @@ Golden golden_run(ForceKernel kernel) {
   return {digest(sim), budget_digest(sim)};
 }
 
-// recorded on main at aecd696 (before the rest of #13 and the kernels of #15)
-constexpr std::uint64_t kGatherState = 0xcea7a77c667d373full, kGatherBudgetSerial = 0x6fc0af1df2a02ff4ull;
-// recorded when the newton kernel came (#15): its own summation order
-constexpr std::uint64_t kNewtonState = 0x0b83cfa66c7438c3ull, kNewtonBudgetSerial = 0x6bb2fdce69c4a1a3ull;
+// Recorded when the contact law was written without branches (#15), so that the host's pair loop
+// vectorizes: the same formulas, but g++ contracts a * b + c into fused multiply-adds in other
+// places of the new code, which moves the last bits (the digests recorded on main at aecd696,
+// before, were 0xcea7a77c667d373f / 0x6fc0af1df2a02ff4 for gather; the refactors of #13 and the
+// newton kernel left them unchanged until then). The newton kernel has its own summation order.
+constexpr std::uint64_t kGatherState = 0x4ac6343a0f95bbc1ull, kGatherBudgetSerial = 0xe87c40ade7fd3052ull;
+constexpr std::uint64_t kNewtonState = 0xae808b8ea65534c8ull, kNewtonBudgetSerial = 0xc4ee5348eef7f8ddull;
 
 TEST(Golden, GatherKernelTrajectoryUnchanged) {
   const Golden got = golden_run(ForceKernel::gather);

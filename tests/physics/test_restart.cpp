@@ -1,5 +1,6 @@
 // A run split in two by a checkpoint and --restart follows the unbroken run bit for bit.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -28,7 +29,9 @@ io::Checkpoint run(const std::string& dir, int steps, bool restart) {
 }
 
 TEST(Restart, SplitRunEqualsUnbrokenRun) {
-  const std::string base = ::testing::TempDir() + "/sheardem_restart_" + SHEARDEM_TEST_BACKEND;
+  // per process: two suites running at once (worktrees, CI clones) must not share it
+  const std::string base =
+      ::testing::TempDir() + "/sheardem_restart_" + SHEARDEM_TEST_BACKEND + "_" + std::to_string(::getpid());
   std::filesystem::remove_all(base);
   const io::Checkpoint whole = run(base + "/whole", 900, false);
   run(base + "/split", 600, false);

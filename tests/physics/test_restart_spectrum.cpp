@@ -67,7 +67,9 @@ std::int64_t n_samples(const std::string& file) {
 }
 
 std::string base_dir(const char* what) {
-  const std::string b = ::testing::TempDir() + "/sheardem_restart_spectrum_" + what + "_" + SHEARDEM_TEST_BACKEND;
+  // per process: two suites running at once (worktrees, CI clones) must not share it
+  const std::string b = ::testing::TempDir() + "/sheardem_restart_spectrum_" + what + "_" + SHEARDEM_TEST_BACKEND + "_" +
+                        std::to_string(::getpid());
   fs::remove_all(b);
   return b;
 }
