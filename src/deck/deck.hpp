@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "deck/params.hpp"
+#include "physics/spring_dashpot.hpp"
 
 namespace sheardem {
 
@@ -31,10 +32,10 @@ Params load_deck(const std::string& path, const std::vector<std::string>& overri
 // tables per section, comments with units. parse_deck(resolved_toml(p)) gives back p.
 std::string resolved_toml(const Params& p);
 
-// Physics helpers shared with the simulator (documented in deck.cpp).
-// k_n and eta_n from restitution e_n and time unit t_m, for equal masses m = 1 (m_eff = 1/2).
-std::pair<double, double> stiffness_from_restitution(double e_n, double t_m);
-double restitution_from_stiffness(double k_n, double eta_n);
-double stability_dt(const ContactParams& c);  // largest dt the deck accepts
+// The largest dt the deck accepts for this contact (src/physics/spring_dashpot.hpp, which also
+// has stiffness_from_restitution and restitution_from_stiffness).
+inline double stability_dt(const ContactParams& c) {
+  return stability_dt(c.k_n, c.eta_n, c.k_t, c.mu, c.rotation);
+}
 
 }  // namespace sheardem

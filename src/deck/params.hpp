@@ -47,7 +47,7 @@ struct RunParams {
   double progress_seconds = 5.0;    // progress line interval on stderr (0: off)
   std::string backend = "default";  // "default", "serial", "openmp", "cuda"
   // derived
-  double dt_max = 0;         // stability bound (documented in deck.cpp)
+  double dt_max = 0;         // stability bound (src/physics/spring_dashpot.hpp)
   bool given_steps = false;  // true when the deck gave steps > 0 (strain = rate * dt * steps then)
 };
 

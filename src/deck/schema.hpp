@@ -1,6 +1,6 @@
-// The deck's key names, in one place: which sections exist, which keys each accepts, and which
-// keys its [section.derived] check table may hold. Types, defaults and ranges live next to the
-// code that reads them (deck.cpp); docs/deck.md is the user-facing reference.
+// The deck's key names: which sections exist, which keys each accepts, and which keys its
+// [section.derived] check table may hold. Built from the key tables (keys.hpp), which also hold
+// the types, ranges and comments; docs/deck.md is the user-facing reference.
 #pragma once
 #include <string_view>
 #include <vector>
