@@ -8,75 +8,24 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <toml++/toml.h>
 #include <utility>
 
 #include "deck/deck.hpp"
 #include "deck/format.hpp"
+#include "deck/keys.hpp"
 #include "deck/show.hpp"
-#include "deck/prescan.hpp"
 #include "deck/schema.hpp"
 #include "deck/suggest.hpp"
+#include "deck/toml_input.hpp"
 
 namespace sheardem::sweep {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::int64_t kMaxJobs = 1024;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DeckError(fmt::format("{}: cannot open the deck file", path), "");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw DeckError(fmt::format("{}: cannot read the deck file", path), "");
-  return text.str();
-}
-
-// The deck as a TOML table, parsed only once the text is known to be safe for toml++ 3.3
-// (deck/prescan.hpp); any syntax problem is reported by the deck parser, in its words.
-toml::table parse_table(const std::string& text, const std::string& source) {
-  bool safe = true;
-  try {
-    static_cast<void>(toml::parse(deck::ascii_placeholder(text)));
-  } catch (const toml::parse_error&) {
-    safe = false;
-  }
-  if (safe && deck::unsafe_non_ascii(text)) safe = false;
-  if (safe) {
-    try {
-      return toml::parse(text, source);
-    } catch (const toml::parse_error&) {
-    }
-  }
-  static_cast<void>(parse_deck(text, source));  // throws the syntax error
-  throw DeckError(fmt::format("{}: TOML syntax error", source), "");
-}
-
-std::string trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return "";
-  const auto last = s.find_last_not_of(" \t");
-  return std::string(s.substr(first, last - first + 1));
-}
-
-// "section.key" of an override "section . key = value", as the deck parser reads it.
-std::string override_key(const std::string& text) {
-  const std::string path = text.substr(0, text.find('='));
-  std::string key;
-  std::size_t start = 0;
-  for (;;) {
-    const auto dot = path.find('.', start);
-    key += (start ? "." : "") + trim(std::string_view(path).substr(start, dot == std::string::npos ? dot : dot - start));
-    if (dot == std::string::npos) return key;
-    start = dot + 1;
-  }
-}
 
 std::string line_of(const std::string& source, const toml::node& n) {
   return n.source().begin.line > 0 ? fmt::format("{}:{}", source, n.source().begin.line) : source;
@@ -183,17 +132,18 @@ std::vector<std::uint64_t> read_seeds(const std::string& source, const toml::nod
 }
 
 int read_jobs(const std::string& source, const toml::node& n) {
-  const std::string allowed = fmt::format("an integer, 1 <= jobs <= {}", kMaxJobs);
+  const deck::Range range = deck::find_key(*deck::find_keys("sweep"), "jobs")->range;  // keys.cpp
+  const std::string allowed = fmt::format("an integer, {}", range.text("jobs"));
   const auto* i = n.as_integer();
   if (i == nullptr) fail(source, "jobs", n, "expected an integer", allowed);
-  if (i->get() < 1 || i->get() > kMaxJobs) fail(source, "jobs", n, "out of range", allowed);
+  if (!range.contains(static_cast<double>(i->get()))) fail(source, "jobs", n, "out of range", allowed);
   return int(i->get());
 }
 
 }  // namespace
 
 Spec parse_spec(const std::string& text, const std::string& source) {
-  const toml::table root = parse_table(text, source);
+  const toml::table root = deck::parse_toml(text, source);
   Spec spec;
   const toml::node* node = root.get("sweep");
   if (node == nullptr) return spec;
@@ -236,14 +186,14 @@ Spec parse_spec(const std::string& text, const std::string& source) {
 
 bool has_sweep(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) {
-    const std::string key = override_key(o);
+    const std::string key = deck::override_key(o);
     if (key == "sweep" || key.rfind("sweep.", 0) == 0) return true;
   }
-  return parse_table(text, source).contains("sweep");
+  return deck::parse_toml(text, source).contains("sweep");
 }
 
 void refuse_sweep_deck(const std::string& path, const std::vector<std::string>& overrides) {
-  if (!has_sweep(read_text(path), path, overrides)) return;
+  if (!has_sweep(deck::read_deck_file(path), path, overrides)) return;
   throw DeckError(fmt::format("{}: the deck has a [sweep] section: run its points with `sheardem sweep {}` "
                               "(`sheardem sweep {} --dry-run` lists them); `sheardem run` runs one deck",
                               path, path, path),
@@ -290,7 +240,7 @@ Plan make_plan_from_text(const std::string& text, const std::string& source,
   plan.deck_text = text;
   plan.spec = parse_spec(text, source);
   for (const auto& o : overrides) {
-    const std::string key = override_key(o);
+    const std::string key = deck::override_key(o);
     if (key == "sweep" || key.rfind("sweep.", 0) == 0)
       throw DeckError(fmt::format("{}: --set '{}': [sweep] cannot be overridden; edit the deck (or use --jobs J)",
                                   source, o),
@@ -338,7 +288,7 @@ Plan make_plan_from_text(const std::string& text, const std::string& source,
 }
 
 Plan make_plan(const std::string& deck_path, const std::vector<std::string>& overrides, const std::string& out) {
-  return make_plan_from_text(read_text(deck_path), deck_path, overrides, out);
+  return make_plan_from_text(deck::read_deck_file(deck_path), deck_path, overrides, out);
 }
 
 }  // namespace sheardem::sweep
