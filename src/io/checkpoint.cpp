@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "deck/resolved_attr.hpp"
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
 #include "io/hdf5_file.hpp"
@@ -70,7 +71,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
         f.write_attr("/", "box_length", c.box_length);
         f.write_attr("/", "n_particles", static_cast<std::int64_t>(c.size()));
         f.write_attr("/", "n_contacts", static_cast<std::int64_t>(c.contacts()));
-        f.write_attr("/", "deck", c.deck);
+        f.write_attr("/", deck::kResolvedDeckAttr, c.deck);
         f.write_1d("/rng_state", c.rng_state);
         for_each_checkpoint_field([&](auto fd) {
           using F = decltype(fd);
@@ -105,7 +106,7 @@ Checkpoint read_checkpoint_file(const std::string& path) {
   c.strain = f.read_attr<double>("/", "strain");
   c.le_offset = f.read_attr<double>("/", "lees_edwards_offset");
   c.box_length = f.read_attr<double>("/", "box_length");
-  c.deck = f.read_string_attr("/", "deck");
+  c.deck = f.read_string_attr("/", deck::kResolvedDeckAttr);
   const auto n_attr = f.read_attr<std::int64_t>("/", "n_particles");
   const auto m_attr = f.read_attr<std::int64_t>("/", "n_contacts");
   if (n_attr < 0 || m_attr < 0)

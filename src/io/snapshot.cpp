@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "deck/resolved_attr.hpp"
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
 #include "io/hdf5_file.hpp"
@@ -174,7 +175,7 @@ void write_snapshot(const std::string& path, const Snapshot& s) {
     f.write_attr("/", "lees_edwards_offset", s.le_offset);
     f.write_attr("/", "box_length", s.box_length);
     f.write_attr("/", "n_particles", static_cast<std::int64_t>(n));
-    f.write_attr("/", "deck", s.deck);
+    f.write_attr("/", deck::kResolvedDeckAttr, s.deck);
     // column fields fill `xyz`, written when the next field names another dataset
     const std::string p = std::string(kParticles) + "/";
     std::string pending;
@@ -211,7 +212,7 @@ Snapshot read_snapshot(const std::string& path) {
   s.strain = f.read_attr<double>("/", "strain");
   s.le_offset = f.read_attr<double>("/", "lees_edwards_offset");
   s.box_length = f.read_attr<double>("/", "box_length");
-  s.deck = f.read_string_attr("/", "deck");
+  s.deck = f.read_string_attr("/", deck::kResolvedDeckAttr);
   const auto n_attr = f.read_attr<std::int64_t>("/", "n_particles");
   if (n_attr < 0) hdf5_fail(path, "/@n_particles", fmt::format("negative ({})", n_attr));
   const auto n = static_cast<std::size_t>(n_attr);

@@ -12,6 +12,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "deck/resolved_attr.hpp"
 #include "io/atomic_write.hpp"
 #include "io/checkpoint.hpp"
 #include "io/snapshot.hpp"
@@ -69,7 +70,7 @@ class Runner {
                  p_.system.n_particles, p_.system.box_length, p_.system.phi, sim_.relax_steps_done());
       record_row();
     }
-    series_.string_attrs["deck"] = deck_;
+    series_.string_attrs[deck::kResolvedDeckAttr] = deck_;
     series_.string_attrs["units"] = "m = 1, d_m = 1, t_m = eta_n / k_n; stresses per unit area";
     series_.double_attrs["k_n"] = p_.contact.k_n;
     std::vector<double> snap_strains = p_.output.snapshot_strains;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "deck/deck.hpp"
+#include "deck/resolved_attr.hpp"
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
 #include "io/timeseries.hpp"
@@ -177,7 +178,7 @@ StageSummary run_theory_stage(const Params& p) {
   io::write_hdf5_atomically(out.path, [&](io::H5File& f) {
     io::write_format_attrs(f, "sheardem-theory", 1);
     f.write_attr("/", "stage", "theory");
-    f.write_attr("/", "resolved_deck", deck);
+    f.write_attr("/", deck::kResolvedDeckAttr, deck);
     f.create_group("/closure");
     f.write_attr("/closure", "kinetic", name_of(spec.kinetic));
     f.write_attr("/closure", "contact", name_of(spec.contact));

@@ -119,6 +119,8 @@ TEST(TheoryDeck, StageWritesTheFile) {
   EXPECT_TRUE(s.mode1_slowest);  // option B: R ~ 1e-4
   const io::H5File f = io::H5File::open_read(s.path);
   EXPECT_EQ(f.read_string_attr("/closure", "kinetic"), "jenkins_richman");
+  // The resolved deck under the name every sheardem file uses (deck/resolved_attr.hpp).
+  EXPECT_EQ(f.read_string_attr("/", "deck"), resolved_toml(p));
   EXPECT_NEAR(f.read_attr<double>("/coefficients", "R"), s.coef.R(), 1e-15);
   EXPECT_EQ(f.read_2d<double>("/relaxation/tau", 4, 4).size(), 16u);
   const auto E2 = f.read_2d<double>("/spectra/E2", 9, 9);
