@@ -1,9 +1,11 @@
-// Steady-state statistics of a time series: the averaging window and block means (host only, no
-// Kokkos: the run summary and the theory stage both use them, so neither depends on the other).
+// Steady-state statistics of a time series: the averaging window and its block means (host only, no
+// Kokkos: the run summary and the theory stage both use them, so neither depends on the other; the
+// estimator itself is core/stats.hpp's).
 #pragma once
-#include <cmath>
 #include <cstddef>
 #include <vector>
+
+#include "core/stats.hpp"
 
 namespace sheardem {
 
@@ -24,29 +26,9 @@ inline Window steady_window(const std::vector<double>& strain) {
   return w;
 }
 
-struct MeanError {
-  double mean = 0, error = 0;
-};
-
-// Mean over the window and its standard error from `blocks` consecutive block means (rows in a
-// block are correlated, blocks much less so).
+// Mean over the window and its standard error from `blocks` consecutive block means (stats.hpp).
 inline MeanError block_mean(const std::vector<double>& v, const Window& w, int blocks = 10) {
-  MeanError r;
-  if (w.count == 0) return r;
-  double sum = 0;
-  for (std::size_t i = w.first; i < w.first + w.count; ++i) sum += v[i];
-  r.mean = sum / double(w.count);
-  const std::size_t per = w.count / std::size_t(blocks);
-  if (per == 0) return r;
-  double s2 = 0;
-  for (int b = 0; b < blocks; ++b) {
-    double m = 0;
-    for (std::size_t i = 0; i < per; ++i) m += v[w.first + std::size_t(b) * per + i];
-    m /= double(per);
-    s2 += (m - r.mean) * (m - r.mean);
-  }
-  r.error = std::sqrt(s2 / double(blocks - 1) / double(blocks));
-  return r;
+  return block_mean(v, w.first, w.count, blocks);
 }
 
 }  // namespace sheardem

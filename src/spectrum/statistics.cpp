@@ -42,37 +42,6 @@ std::vector<double> energy_map(const ModeLayout& l, const std::vector<std::compl
   return E;
 }
 
-void RunningStats::add(const std::vector<double>& x) {
-  if (sum.empty()) {
-    sum.assign(x.size(), 0.0);
-    sum2.assign(x.size(), 0.0);
-  }
-  if (x.size() != sum.size()) throw std::invalid_argument("spectrum: sample of the wrong size");
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sum[i] += x[i];
-    sum2[i] += x[i] * x[i];
-  }
-  ++n;
-}
-
-std::vector<double> RunningStats::mean() const {
-  std::vector<double> m(sum.size(), 0.0);
-  if (n > 0)
-    for (std::size_t i = 0; i < m.size(); ++i) m[i] = sum[i] / double(n);
-  return m;
-}
-
-std::vector<double> RunningStats::standard_error() const {
-  std::vector<double> e(sum.size(), 0.0);
-  if (n < 2) return e;
-  for (std::size_t i = 0; i < e.size(); ++i) {
-    const double m = sum[i] / double(n);
-    const double var = std::max(0.0, (sum2[i] - double(n) * m * m) / double(n - 1));
-    e[i] = std::sqrt(var / double(n));
-  }
-  return e;
-}
-
 SpectrumStatistics::SpectrumStatistics(int grid, double L, double mass, int n_particles)
     : grid_(grid), K_(grid / 2), n_shells_(grid / 2 - 1), L_(L), mass_(mass), n_(n_particles),
       blocks_(std::size_t(grid) * grid, kBlocks) {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "spectrum/anisotropy.hpp"
-#include "spectrum/blocking.hpp"
+#include "core/stats.hpp"
 
 namespace sheardem::spectrum {
 
@@ -33,15 +33,6 @@ ModeLayout mode_layout(int grid, double offset, double L);
 // from F = sum_i (vx + i vy) exp(-i k.r) on layout's modes: equals (m n0 / 2) |du(k)|^2.
 std::vector<double> energy_map(const ModeLayout& layout, const std::vector<std::complex<double>>& F,
                                double mass, int n_particles, double L);
-
-// Running mean and standard error of a vector of quantities over samples.
-struct RunningStats {
-  std::vector<double> sum, sum2;
-  std::int64_t n = 0;
-  void add(const std::vector<double>& x);
-  std::vector<double> mean() const;
-  std::vector<double> standard_error() const;  // sqrt(var / n), var with n - 1; 0 for n < 2
-};
 
 struct SpectrumMeta {
   std::string method = "fast";
@@ -88,7 +79,7 @@ struct SpectrumSummary {
 };
 
 // Accumulates samples of one (N, L, grid) and writes docs/spectrum.md's layout. Samples are kept
-// as at most kBlocks consecutive block sums of their maps (blocking.hpp), from which every mean and
+// as at most kBlocks consecutive block sums of their maps (core/stats.hpp), from which every mean and
 // every standard error (block jackknife: time correlation included) is made at the end.
 class SpectrumStatistics {
  public:

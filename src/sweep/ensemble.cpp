@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/stats.hpp"
 #include "io/atomic_write.hpp"
 #include "io/hdf5_file.hpp"
-#include "spectrum/statistics.hpp"
 
 namespace sheardem::sweep {
 
@@ -169,10 +169,10 @@ void write_seed_ensemble(const std::vector<std::string>& seed_files, const std::
   for (const auto& s : files) check_compatible(ref, s);
   const std::size_t n = files.size();
 
-  // Mean and standard error over seeds of the float64 dataset `name` (RunningStats: the same
-  // estimator as the spectrum's own over samples, var with n - 1).
+  // Mean and standard error over seeds of the float64 dataset `name` (core/stats.hpp's RunningStats,
+  // var with n - 1).
   auto over_seeds = [&](const std::string& name) {
-    spectrum::RunningStats st;
+    RunningStats st;
     for (const auto& s : files) st.add(s.datasets.at(name).d);
     return st;
   };
@@ -198,14 +198,13 @@ void write_seed_ensemble(const std::vector<std::string>& seed_files, const std::
         if (s.datasets.at(name).i != d.i)
           throw std::runtime_error(fmt::format("{}: {}: differs from {}", s.path, name, ref.path));
     } else if (!base.empty() && ref.datasets.count(base) > 0 && !ref.datasets.at(base).integer) {
-      // the larger of the scatter over seeds and the seeds' own errors propagated to their mean:
-      // a few seeds (two: one degree of freedom) can agree by chance far better than either run's
-      // time-correlated error allows (a "300 sigma" from two close seeds)
+      // the larger of the scatter over seeds and the seeds' own errors propagated to their mean
+      // (seed_ensemble_se: two close seeds must not make a "300 sigma")
       r.d = over_seeds(base).standard_error();
       for (std::size_t k = 0; k < r.d.size(); ++k) {
         double within = 0;
         for (const auto& f : files) within += f.datasets.at(name).d[k] * f.datasets.at(name).d[k];
-        r.d[k] = std::max(r.d[k], std::sqrt(within) / double(n));
+        r.d[k] = seed_ensemble_se(r.d[k], within, n);
       }
     } else if (has_se) {
       r.d = over_seeds(name).mean();

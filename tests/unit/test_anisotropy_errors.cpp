@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "spectrum/blocking.hpp"
+#include "core/stats.hpp"
 #include "spectrum/statistics.hpp"
 
 namespace sp = sheardem::spectrum;
@@ -70,21 +70,21 @@ TEST(AnisotropyErrors, TauIntOfAnAr1Series) {
         e = v;
         v = rho * v + std::sqrt(1 - rho * rho) * Z(g);
       }
-      sum += sp::integrated_autocorrelation_time(x);
+      sum += sheardem::integrated_autocorrelation_time(x);
     }
     EXPECT_NEAR(sum / reps, tau_of(rho), 0.15 * tau_of(rho) + 0.05) << "rho " << rho;
   }
 }
 
 TEST(AnisotropyErrors, BlockSumsMergeAndRoundTrip) {
-  sp::BlockSums b(3, 4);
+  sheardem::BlockSums b(3, 4);
   for (int t = 0; t < 11; ++t) b.add({double(t), 1.0, -double(t)});
   EXPECT_EQ(b.samples(), 11);
   EXPECT_EQ(b.block_length(), 4);  // 4 -> merged to 2 of 2 -> 4 of 2 -> merged to 2 of 4 -> ...
   double s = 0;
   for (int k = 0; k < b.blocks(); ++k) s += b.sum(k)[0];
   EXPECT_DOUBLE_EQ(s, 55.0);
-  sp::BlockSums c;
+  sheardem::BlockSums c;
   c.restore(b.state());
   EXPECT_EQ(c.state(), b.state());
 }

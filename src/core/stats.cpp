@@ -1,4 +1,4 @@
-#include "spectrum/blocking.hpp"
+#include "core/stats.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,61 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace sheardem::spectrum {
+namespace sheardem {
+
+void RunningStats::add(const std::vector<double>& x) {
+  if (sum.empty()) {
+    sum.assign(x.size(), 0.0);
+    sum2.assign(x.size(), 0.0);
+  }
+  if (x.size() != sum.size()) throw std::invalid_argument("spectrum: sample of the wrong size");
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sum[i] += x[i];
+    sum2[i] += x[i] * x[i];
+  }
+  ++n;
+}
+
+std::vector<double> RunningStats::mean() const {
+  std::vector<double> m(sum.size(), 0.0);
+  if (n > 0)
+    for (std::size_t i = 0; i < m.size(); ++i) m[i] = sum[i] / double(n);
+  return m;
+}
+
+std::vector<double> RunningStats::standard_error() const {
+  std::vector<double> e(sum.size(), 0.0);
+  if (n < 2) return e;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const double m = sum[i] / double(n);
+    const double var = std::max(0.0, (sum2[i] - double(n) * m * m) / double(n - 1));
+    e[i] = std::sqrt(var / double(n));
+  }
+  return e;
+}
+
+MeanError block_mean(const std::vector<double>& v, std::size_t first, std::size_t count, int blocks) {
+  MeanError r;
+  if (count == 0) return r;
+  double sum = 0;
+  for (std::size_t i = first; i < first + count; ++i) sum += v[i];
+  r.mean = sum / double(count);
+  const std::size_t per = count / std::size_t(blocks);
+  if (per == 0) return r;
+  double s2 = 0;
+  for (int b = 0; b < blocks; ++b) {
+    double m = 0;
+    for (std::size_t i = 0; i < per; ++i) m += v[first + std::size_t(b) * per + i];
+    m /= double(per);
+    s2 += (m - r.mean) * (m - r.mean);
+  }
+  r.error = std::sqrt(s2 / double(blocks - 1) / double(blocks));
+  return r;
+}
+
+double seed_ensemble_se(double scatter_se, double sum_se2, std::size_t n) {
+  return std::max(scatter_se, std::sqrt(sum_se2) / double(n));
+}
 
 BlockSums::BlockSums(std::size_t size, int capacity) : size_(size), capacity_(capacity) {
   if (capacity < 2 || capacity % 2) throw std::invalid_argument("BlockSums: capacity must be even and >= 2");
@@ -141,4 +195,4 @@ std::vector<double> jackknife_se(const BlockSums& b, const std::vector<int>& gro
   return se;
 }
 
-}  // namespace sheardem::spectrum
+}  // namespace sheardem
