@@ -5,14 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <optional>
-#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "spectrum/input.hpp"
-#include "spectrum/spectrum.hpp"
+#include "spectrum/from_files.hpp"
 
 namespace sheardem::cli {
 
@@ -31,85 +29,23 @@ struct SpectrumArgs {
   bool quiet = false;
 };
 
-using Exec = Kokkos::DefaultExecutionSpace;
-using DView = Kokkos::View<double*, Exec::memory_space>;
-
-DView device_copy(const std::vector<double>& v) {
-  DView d("sheardem::Spectrum::input", v.size());
-  Kokkos::View<const double*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h(v.data(), v.size());
-  Kokkos::deep_copy(d, h);
-  return d;
-}
-
+// The options as the stage's request (the parsing is here, the stage is src/spectrum/from_files).
 int run_spectrum(const SpectrumArgs& a, const std::string& command_line) {
-  using namespace sheardem::spectrum;
-  std::unique_ptr<SpectrumAccumulator<Exec>> acc;
-  int n = 0, grid = a.grid;
-  double L = 0;
-  int used = 0, skipped = 0;
-  Options o;
-  o.tolerance = a.tol;
-  o.method = a.method == "exact" ? Method::exact : Method::fast;
-  for (const auto& path : a.files) {
-    std::vector<Frame> frames;
-    if (is_hdf5(path)) {
-      frames.push_back(read_sheardem_snapshot(path));
-    } else {
-      frames = read_lammps_dump(path);
-      for (auto& f : frames) remove_mean_flow(f, std::isnan(a.rate) ? std::nullopt : std::optional<double>(a.rate));
-    }
-    for (const auto& f : frames) {
-      if (f.strain >= 0 && ((a.strain_min >= 0 && f.strain < a.strain_min) ||
-                            (a.strain_max >= 0 && f.strain > a.strain_max))) {
-        ++skipped;
-        continue;
-      }
-      if (!acc) {
-        n = f.size();
-        L = f.L;
-        if (a.k_max > 0) grid = std::max(4, 2 * int(std::ceil(a.k_max * L / (2.0 * kPi))));
-        if (grid < 4 || grid % 2) throw std::invalid_argument("--grid must be even and >= 4");
-        o.grid = grid;
-        acc = std::make_unique<SpectrumAccumulator<Exec>>(n, L, a.mass, o);
-      }
-      if (f.size() != n || std::fabs(f.L - L) > 1e-12 * L)
-        throw std::invalid_argument(f.source + ": N = " + std::to_string(f.size()) + ", L = " +
-                                    std::to_string(f.L) + " differ from the first file's N = " +
-                                    std::to_string(n) + ", L = " + std::to_string(L));
-      acc->sample(device_copy(f.x), device_copy(f.y), device_copy(f.vx), device_copy(f.vy), f.offset, f.strain);
-      ++used;
-      if (!a.quiet && f.strain < 0)
-        std::fprintf(stderr, "%s: removed mean flow rate %.6g, uniform (%.3g, %.3g)\n", f.source.c_str(), f.rate,
-                     f.mean_vx, f.mean_vy);
-    }
-  }
-  if (!acc || used == 0) throw std::invalid_argument("no configuration in the strain window");
-  acc->write(a.out, a.strain_min, a.strain_max, command_line);  // (summary computed again below: cheap)
-  if (!a.quiet) {
-    const auto& s = acc->statistics();
-    std::printf("# sheardem spectrum: %d samples (%d skipped), N = %d, L = %.6g, grid %d, method %s", used, skipped,
-                n, L, grid, a.method.c_str());
-    if (o.method == Method::fast)
-      std::printf(", tolerance %.1e, measured error %.2e", a.tol, s.max_error_estimate());
-    std::printf("\n# T = m <|c|^2> / 2 = %.6g per particle; L^2 T = %.6g (the large-k plateau)", s.mean_temperature(),
-                L * L * s.mean_temperature());
-    const SpectrumSummary sum = s.summary();
-    const auto& an = sum.anisotropy;
-    const auto& er = sum.errors;
-    std::printf("\n# anisotropy A (lattice-unbiased fit, shells >= 3): %.4f +- %.4f (fit %.4f, jackknife %.4f; "
-                "knot-spacing systematic %.4f); shells >= 1: %.4f +- %.4f; equal-|n| cross-check (shells >= 5): "
-                "%.4f +- %.4f; legacy 2<E cos4t>/<E> (biased): %.4f",
-                an.index_j3.A, an.index_j3.se, an.index_j3_se_fit, an.index_j3_se_jackknife, an.systematic,
-                an.index_j1.A, an.index_j1.se, an.cross_check.A, an.cross_check.se, an.legacy.A);
-    std::printf("\n# errors: tau_int %.3g samples, n_eff %.3g, %d jackknife blocks of %.3g samples%s",
-                er.tau_int, er.n_effective, er.groups, er.block_length,
-                er.long_enough ? "" : " (shorter than 5 tau_int: fewer samples than 50 tau_int)");
-    std::printf("\n# k  E(k)  E_se  A_j  A_j_se\n");
-    for (int j = 0; j < s.shells(); ++j)
-      std::printf("%.6g %.6g %.3g %.4f %.4f\n", 2.0 * kPi / L * (j + 1), sum.shells[j], sum.shells_se[j],
-                  j < an.shells ? an.A[j] : 0.0, j < an.shells ? an.A_se[j] : 0.0);
-    std::printf("# wrote %s\n", a.out.c_str());
-  }
+  spectrum::FilesRequest r;
+  r.files = a.files;
+  r.out = a.out;
+  r.grid = a.grid;
+  r.k_max = a.k_max;
+  r.tolerance = a.tol;
+  r.method = a.method == "exact" ? spectrum::Method::exact : spectrum::Method::fast;
+  if (!std::isnan(a.rate)) r.rate = a.rate;
+  r.mass = a.mass;
+  r.strain_min = a.strain_min;
+  r.strain_max = a.strain_max;
+  r.source = command_line;
+  r.quiet = a.quiet;
+  const spectrum::FilesResult res = spectrum::spectrum_from_files(r);
+  if (!a.quiet) spectrum::print_spectrum_report(stdout, r, res);
   return 0;
 }
 

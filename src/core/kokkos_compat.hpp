@@ -3,6 +3,8 @@
 #pragma once
 #include <Kokkos_Core.hpp>
 
+#include "core/constants.hpp"
+
 namespace sheardem {
 namespace kmath {
 #if KOKKOS_VERSION >= 30700
@@ -29,7 +31,6 @@ template <class T>
 KOKKOS_INLINE_FUNCTION constexpr T kmin(T a, T b) { return a < b ? a : b; }
 template <class T>
 KOKKOS_INLINE_FUNCTION constexpr T kmax(T a, T b) { return a < b ? b : a; }
-constexpr double kPi = 3.14159265358979323846;
 
 // A fixed-size array of sums for one parallel_reduce (rule 9 of KOKKOS.md: 3.4 needs the
 // volatile overloads, 4.x rejects a volatile-only one).

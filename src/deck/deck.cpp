@@ -18,6 +18,7 @@
 #include "deck/prescan.hpp"
 #include "deck/schema.hpp"
 #include "deck/suggest.hpp"
+#include "spectrum/grid.hpp"
 
 namespace sheardem {
 
@@ -25,7 +26,6 @@ namespace {
 
 using deck::SectionSchema;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Derived step counts above this are surely a unit mistake, and stay exact in a double.
 constexpr double kMaxDerivedSteps = 1e13;
@@ -522,7 +522,7 @@ SpectrumParams read_spectrum(const Section& s, const Params& p) {
   if (q.grid % 2 != 0) s.fail("grid", "must be even", "an even integer in [4, 4096]");
   if (s.has("k_max")) {
     const double k_max = s.real("k_max", 0, above(0));
-    const double n = 2.0 * std::ceil(k_max * p.system.box_length / (2.0 * kPi) * (1 - kDerivedTolerance));
+    const double n = spectrum::grid_for_k_max(k_max, p.system.box_length);
     if (!(n <= 4096)) s.fail("k_max", fmt::format("needs a grid of {} > 4096 points per axis", n), "k_max <= 2048 (2 pi / L)");
     q.grid = std::max<std::int64_t>(4, static_cast<std::int64_t>(n));
   }

@@ -7,17 +7,17 @@
 #include <new>
 #include <stdexcept>
 
+#include "core/constants.hpp"
+
 namespace sheardem::spectrum {
 
 namespace {
-constexpr double kPiHost = 3.14159265358979323846;
-
 // Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n, Golub-Welsch free).
 void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
   x.assign(n, 0.0);
   w.assign(n, 0.0);
   for (int i = 0; i < (n + 1) / 2; ++i) {
-    double z = std::cos(kPiHost * (i + 0.75) / (n + 0.5));
+    double z = std::cos(kPi * (i + 0.75) / (n + 0.5));
     double dp = 1.0;
     for (int it = 0; it < 100; ++it) {
       double p0 = 1.0, p1 = z;
@@ -81,7 +81,7 @@ std::vector<double> kernel_fourier(const EsKernel& kernel, int nf, int k) {
   std::vector<double> out(2 * k + 1);
   for (int n = -k; n <= k; ++n) {
     double s = 0;
-    for (int j = 0; j < q; ++j) s += wq[j] * phi[j] * std::cos(2.0 * kPiHost * n * half * z[j] / nf);
+    for (int j = 0; j < q; ++j) s += wq[j] * phi[j] * std::cos(2.0 * kPi * n * half * z[j] / nf);
     out[n + k] = half * s;
   }
   return out;

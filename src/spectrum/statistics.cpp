@@ -5,13 +5,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/constants.hpp"
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
 
 namespace sheardem::spectrum {
 
 namespace {
-constexpr double kPiHost = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 int round_half_away(double a) { return int(a >= 0 ? std::floor(a + 0.5) : -std::floor(-a + 0.5)); }
 }  // namespace
@@ -298,7 +298,7 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
     std::vector<double> k(G);
     std::vector<std::int64_t> idx(G);
     for (int a = -K_; a < K_; ++a) {
-      k[a + K_] = 2.0 * kPiHost / L_ * a;
+      k[a + K_] = 2.0 * kPi / L_ * a;
       idx[a + K_] = a;
     }
     f.write_1d("/grid/kx", k);
@@ -309,7 +309,7 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
     f.write_2d("/map/E_se", s.map_se, G, G);
     std::vector<double> ks(S), cnt(S);
     for (int j = 1; j <= S; ++j) {
-      ks[j - 1] = 2.0 * kPiHost / L_ * j;
+      ks[j - 1] = 2.0 * kPi / L_ * j;
       cnt[j - 1] = shell_count_[j];
     }
     f.write_1d("/shells/k", ks);
@@ -328,7 +328,7 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
     std::vector<double> shell(J), kj(J);
     for (int j = 1; j <= J; ++j) {
       shell[j - 1] = j;
-      kj[j - 1] = 2.0 * kPiHost / L_ * j;
+      kj[j - 1] = 2.0 * kPi / L_ * j;
     }
     f.write_1d("/anisotropy/shell", shell);
     f.write_1d("/anisotropy/k", kj);
@@ -373,7 +373,7 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
     f.write_1d("/blocks/count", bcount);
     std::vector<double> kax(na), kdg(na);
     for (int n = 1; n <= na; ++n) {
-      kax[n - 1] = 2.0 * kPiHost / L_ * n;
+      kax[n - 1] = 2.0 * kPi / L_ * n;
       kdg[n - 1] = std::sqrt(2.0) * kax[n - 1];
     }
     auto part = [&](const std::vector<double>& v, int p) {

@@ -4,11 +4,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/constants.hpp"
+
 namespace sheardem::theory {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const double kSqrtPi = std::sqrt(kPi);
 
 // Luding's global EOS constants (THEORY.md 2.1, [LIT, recalled]; monodisperse nu_max).

@@ -10,18 +10,18 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/constants.hpp"
+#include "core/steady_state.hpp"
 #include "deck/deck.hpp"
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
 #include "io/timeseries.hpp"
-#include "core/steady_state.hpp"
 #include "theory/maps.hpp"
 #include "theory/modes.hpp"
 
 namespace sheardem::theory {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 void write_modes(io::H5File& f, const std::string& g, const ModeMaps& m, std::size_t side,
                  const char* construction) {

@@ -1,5 +1,6 @@
 // Inputs of `sheardem spectrum` (docs/spectrum.md): LAMMPS text dumps with a tilted box, the
-// removal of the mean flow, and that a dump and the same configuration in memory give one E(k).
+// removal of the mean flow, that a dump and the same configuration in memory give one E(k), and the
+// stage on files (spectrum/from_files) sampling every frame as an accumulator fed by hand would.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <string>
 
 #include "deck/deck.hpp"
+#include "spectrum/from_files.hpp"
+#include "spectrum/grid.hpp"
 #include "spectrum/input.hpp"
 #include "spectrum/spectrum.hpp"
 
@@ -113,6 +116,64 @@ TEST(SpectrumInput, DumpAndMemoryGiveTheSameSpectrum) {
   const auto Ea = energy_map(l, A, 1.0, f.size(), f.L), Eb = energy_map(l, B, 1.0, f.size(), f.L);
   for (std::size_t i = 0; i < Ea.size(); ++i) EXPECT_NEAR(Ea[i], Eb[i], 1e-9 * (1 + Eb[i])) << i;
   std::remove(path.c_str());
+}
+
+// `sheardem spectrum` on a dump: both frames sampled, the grid of --k-max from grid.hpp's rule (as
+// the deck's), the same mean map as an accumulator given the frames directly; mismatched files rejected.
+TEST(SpectrumInput, FromFilesSamplesEveryFrameAsTheAccumulator) {
+  std::vector<double> x, y, cx, cy;
+  const std::string path = dump_path("d"), other = dump_path("e");
+  write_dump(path, x, y, cx, cy);
+  FilesRequest r;
+  r.files = {path};
+  r.out = std::string("test_spectrum_input_d_") + SHEARDEM_TEST_BACKEND + ".h5";
+  r.k_max = 2.0 * kPi * 3 / 10.0;  // the lattice wavenumber m = 3 of L = 10: grid 6
+  r.method = Method::exact;
+  r.rate = 0.01;
+  r.quiet = true;
+  const FilesResult res = spectrum_from_files(r);
+  EXPECT_EQ(res.used, 2);
+  EXPECT_EQ(res.skipped, 0);
+  EXPECT_EQ(res.n, 200);
+  EXPECT_EQ(res.grid, 6);
+  EXPECT_EQ(double(res.grid), grid_for_k_max(r.k_max, res.L));
+  ASSERT_TRUE(res.statistics);
+  EXPECT_EQ(res.statistics->samples(), 2);
+
+  Options o;
+  o.grid = 6;
+  o.method = Method::exact;
+  SpectrumAccumulator<Kokkos::DefaultExecutionSpace> acc(200, 10.0, 1.0, o);
+  auto view = [](const std::vector<double>& v) {
+    Kokkos::View<double*> d("v", v.size());
+    auto h = Kokkos::create_mirror_view(d);
+    for (std::size_t i = 0; i < v.size(); ++i) h(i) = v[i];
+    Kokkos::deep_copy(d, h);
+    return d;
+  };
+  for (Frame f : read_lammps_dump(path)) {
+    remove_mean_flow(f, 0.01);
+    acc.sample(view(f.x), view(f.y), view(f.vx), view(f.vy), f.offset, f.strain);
+  }
+  const auto want = acc.statistics().mean_map(), got = res.statistics->mean_map();
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-12 * (1 + want[i])) << i;
+
+  {  // a second file of another N
+    std::ofstream out(other);
+    out << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 1\n"
+        << "ITEM: ATOMS id x y vx vy\n1 1 1 0 0\n2 2 2 0 0\n";
+  }
+  r.files = {path, other};
+  EXPECT_THROW(spectrum_from_files(r), std::invalid_argument);
+  r.files = {};
+  EXPECT_THROW(spectrum_from_files(r), std::invalid_argument);  // no configuration
+  r.files = {path};
+  r.k_max = 2.0 * kPi * 2049 / 10.0;  // a grid of 4098 > kMaxGrid
+  EXPECT_THROW(spectrum_from_files(r), std::invalid_argument);
+  std::remove(path.c_str());
+  std::remove(other.c_str());
+  std::remove(r.out.c_str());
 }
 
 TEST(SpectrumInput, RejectsBrokenDumps) {
