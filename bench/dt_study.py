@@ -21,6 +21,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import sheardem_stats as st  # noqa: E402
 from sheardem_summary import OBS, run_means  # noqa: E402
 
 
@@ -28,10 +29,8 @@ def combined(runs):
     per = [run_means(r, 1.0, 2.0) for r in runs]
     out = {}
     for key, _, _, _ in OBS:
-        means = np.array([p[key][0] for p in per])
-        se_within = math.sqrt(sum(p[key][1] ** 2 for p in per)) / len(per)
-        se_seeds = means.std(ddof=1) / math.sqrt(len(means)) if len(means) > 1 else se_within
-        out[key] = (means.mean(), max(se_seeds, se_within))
+        e = st.seed_ensemble([p[key][0] for p in per], [p[key][1] for p in per])
+        out[key] = (e["mean"], e["se"])
     return out
 
 

@@ -12,10 +12,13 @@ Stresses are printed in units of k_n, like the paper and analyse.py.
 import argparse
 import json
 import math
+import os
 import sys
 
 import h5py
-import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sheardem_stats as st  # noqa: E402  (block SE and the seed-ensemble rule, one place)
 
 OBS = [  # (key in LAMMPS summary, sheardem column, divide by k_n?, label)
     ("sxy", "shear_stress", True, "shear stress / k_n"),
@@ -27,14 +30,6 @@ OBS = [  # (key in LAMMPS summary, sheardem column, divide by k_n?, label)
 ]
 
 
-def block_se(v, blocks=10):
-    n = len(v) // blocks
-    if n == 0:
-        return float("nan")
-    m = np.array([v[i * n:(i + 1) * n].mean() for i in range(blocks)])
-    return m.std(ddof=1) / math.sqrt(blocks)
-
-
 def run_means(path, smin, smax):
     with h5py.File(path + "/timeseries.h5", "r") as f:
         g = f["timeseries"]
@@ -44,7 +39,7 @@ def run_means(path, smin, smax):
         out = {}
         for key, col, scale, _ in OBS:
             v = g[col][:][sel] / (kn if scale else 1.0)
-            out[key] = (v.mean(), block_se(v))
+            out[key] = (v.mean(), st.block_se(v))
     return out
 
 
@@ -59,12 +54,10 @@ def main():
     per = [run_means(r, a.smin, a.smax) for r in a.runs]
     comb = {}
     for key, _, _, _ in OBS:
-        means = np.array([p[key][0] for p in per])
-        se_within = math.sqrt(sum(p[key][1] ** 2 for p in per)) / len(per)
-        se_seeds = means.std(ddof=1) / math.sqrt(len(means)) if len(means) > 1 else se_within
-        # few seeds make the scatter estimate itself uncertain: quote the larger of the two
-        comb[key] = {"mean": means.mean(), "se": max(se_seeds, se_within), "se_seeds": se_seeds,
-                     "se_within": se_within, "seeds": len(means)}
+        e = st.seed_ensemble([p[key][0] for p in per], [p[key][1] for p in per])
+        if e["se_seeds"] is None:
+            e["se_seeds"] = e["se_within"]  # one run: no scatter (this JSON has always said so)
+        comb[key] = {k: e[k] for k in ("mean", "se", "se_seeds", "se_within", "seeds")}
     lmp = json.load(open(a.lammps))["combined"] if a.lammps else None
     print(f"steady state {a.smin} <= strain <= {a.smax}; {len(per)} sheardem runs" +
           (f", LAMMPS: {a.lammps}" if lmp else ""))
@@ -75,8 +68,7 @@ def main():
         line = f"{label:<26}{c['mean']:>14.6g} +- {c['se']:<8.2g}"
         if lmp and key in lmp:
             l = dict(lmp[key])
-            if not math.isnan(l.get("se_within", float("nan"))):
-                l["se"] = max(l["se"], l["se_within"])  # same rule as for sheardem
+            l["se"] = st.quoted_se(l["se"], l.get("se_within", float("nan")))  # same rule as for sheardem
             z = (c["mean"] - l["mean"]) / math.hypot(c["se"], l["se"])
             worst = max(worst, abs(z))
             line += f"{l['mean']:>14.6g} +- {l['se']:<8.2g}{z:>12.2f}"

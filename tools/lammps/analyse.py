@@ -28,11 +28,14 @@ numpy only.
 """
 import argparse
 import json
-import math
+import os
 import re
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import sheardem_stats as st  # noqa: E402  (the blocking SE, one place)
 
 COLUMNS = {  # output name -> thermo column
     "p": "v_p",
@@ -101,24 +104,6 @@ def parse_log(path):
     return header, np.array(rows), loops
 
 
-def blocking_se(x):
-    """Flyvbjerg-Petersen blocking: max SE over levels with >= MIN_BLOCKS blocks."""
-    x = np.asarray(x, dtype=float)
-    n = len(x)
-    if n < 2:
-        return float("nan"), 0
-    best = x.std(ddof=1) / math.sqrt(n)
-    level = 0
-    best_level = 0
-    while len(x) >= 2 * MIN_BLOCKS:
-        x = 0.5 * (x[0:len(x) // 2 * 2:2] + x[1:len(x) // 2 * 2:2])
-        level += 1
-        se = x.std(ddof=1) / math.sqrt(len(x))
-        if se > best:
-            best, best_level = se, level
-    return float(best), best_level
-
-
 def analyse(paths, smin, smax):
     seeds = []
     for path in paths:
@@ -132,7 +117,7 @@ def analyse(paths, smin, smax):
         obs = {}
         for name, col in COLUMNS.items():
             x = data[sel, idx[col]]
-            se, lev = blocking_se(x)
+            se, lev = st.blocking_se(x, MIN_BLOCKS)
             obs[name] = dict(mean=float(x.mean()), se=se, blocking_level=lev)
         obs["mu_ratio"] = dict(mean=obs["sxy"]["mean"] / obs["p"]["mean"], se=float("nan"),
                                blocking_level=0)
@@ -154,11 +139,8 @@ def analyse(paths, smin, smax):
         means = np.array([s["obs"][name]["mean"] for s in seeds])
         ses = np.array([s["obs"][name]["se"] for s in seeds])
         m = float(means.mean())
-        if S >= 2:
-            se = float(means.std(ddof=1) / math.sqrt(S))
-        else:
-            se = float(ses[0])
-        se_within = float(math.sqrt(np.nansum(ses ** 2)) / S) if np.isfinite(ses).any() else float("nan")
+        se = float(st.mean_se(means)) if S >= 2 else float(ses[0])  # the scatter; sheardem_summary.py quotes
+        se_within = st.within_se(ses[~np.isnan(ses)], S) if np.isfinite(ses).any() else float("nan")
         combined[name] = dict(mean=m, se=se, se_within=se_within, seeds=S)
     perfs = [s["perf"]["particle_steps_per_s"] for s in seeds if s["perf"]]
     perf = dict(particle_steps_per_s_mean=float(np.mean(perfs)) if perfs else None,

@@ -17,7 +17,6 @@ The verdict is the plot tool's (tools/plot/sheardem_plot/analysis.py: anisotropy
 import argparse
 import glob
 import json
-import math
 import os
 import subprocess
 import sys
@@ -30,6 +29,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tools", "plot"))
 from sheardem_plot import analysis as an  # noqa: E402  (the verdict rule, one place)
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import sheardem_stats as st  # noqa: E402  (the seed-ensemble rule, one place)
 
 K_MAX = 3.2  # as the decks' [spectrum] k_max
 
@@ -71,13 +72,8 @@ def run_info(run):
 
 def combine(rows):
     """Seeds of one point: mean of A, se from the within-run errors and, with >= 2 seeds, the scatter."""
-    A = np.array([r["A"] for r in rows])
-    se = np.array([r["A_se"] for r in rows])
-    mean = float(A.mean())
-    se_within = float(math.sqrt((se ** 2).sum()) / len(rows))
-    se_seeds = float(A.std(ddof=1) / math.sqrt(len(rows))) if len(rows) > 1 else None
-    quoted = max(se_within, se_seeds or 0.0)
-    return mean, quoted, se_within, se_seeds
+    e = st.seed_ensemble([r["A"] for r in rows], [r["A_se"] for r in rows])
+    return e["mean"], e["se"], e["se_within"], e["se_seeds"]
 
 
 def verdict(A, se, syst):

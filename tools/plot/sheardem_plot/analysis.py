@@ -7,8 +7,13 @@ C++ spectrum stage (spectrum.h5 `/anisotropy_index`, `/anisotropy/*`) or from
 along the diagonals (the paper's quadrupole).
 """
 import math
+import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+import sheardem_stats as st  # noqa: E402  (tools/sheardem_stats.py: the standard errors, one place)
 
 
 def grid_step(kx):
@@ -98,7 +103,7 @@ def velocity_profile(y, cx, rate, L, nbins=16):
             continue
         yc.append(0.5 * (edges[i] + edges[i + 1]))
         um.append(float(ux[s].mean()))
-        us.append(float(ux[s].std(ddof=1) / math.sqrt(s.sum())))
+        us.append(float(st.mean_se(ux[s])))
         cnt.append(int(s.sum()))
     yc, um, us = np.array(yc), np.array(um), np.array(us)
     w = 1.0 / np.maximum(us, 1e-300) ** 2
@@ -207,8 +212,7 @@ def combine_agreement(nominal, seeds=(), band=(), main_is_mean=True):
         v = nominal.get(key)
         se_sh = nominal.get(key + "_se")
         sv = [s[key] for s in seeds if _finite(s.get(key))]
-        se_seeds = (float(np.std(sv, ddof=1) / (math.sqrt(len(sv)) if main_is_mean else 1.0))
-                    if len(sv) >= 2 else None)
+        se_seeds = (float(st.mean_se(sv) if main_is_mean else np.std(sv, ddof=1)) if len(sv) >= 2 else None)
         se_md = max([x for x in (se_sh, se_seeds) if _finite(x)], default=None)
         bv = [b[key] for b in band if _finite(b.get(key))] + ([v] if _finite(v) else [])
         rng = [float(min(bv)), float(max(bv))] if bv else None
