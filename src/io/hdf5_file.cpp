@@ -1,3 +1,7 @@
+// H5File (hdf5_file.hpp) in one file on purpose: ~460 lines, but one class whose methods all share
+// the private type table (Type<T>, type_mismatch), the error helpers (hdf5_fail, hdf5_detail) and
+// the explicit instantiations; splitting it would only move those into a second header. Its
+// longest function is ~25 lines.
 #include "io/hdf5_file.hpp"
 
 #include <fmt/format.h>

@@ -1,13 +1,13 @@
+// The spectrum stage's statistics (statistics.hpp): mode layout, E of one sample, reductions, the summary
+// with block-jackknife errors, checkpoints. The HDF5 layout is statistics_write.cpp.
 #include "spectrum/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
-#include "core/constants.hpp"
-#include "io/atomic_write.hpp"
-#include "io/format_check.hpp"
 
 namespace sheardem::spectrum {
 
@@ -126,6 +126,98 @@ std::vector<double> SpectrumStatistics::reduce(const std::vector<double>& E) con
 }
 
 
+namespace {
+
+// Legacy ratio 2<E cos4t>/<E> per shell and over all shells, from the reductions (reduce()).
+double legacy_ratio(const std::vector<double>& red, int S, int H, const std::vector<double>& shell_count,
+                    std::vector<double>& per_shell) {
+  const double* hc = red.data() + S;
+  per_shell.assign(S, 0.0);
+  double num = 0, den = 0;
+  for (int j = 0; j < S; ++j) {
+    const double h0 = hc[std::size_t(j) * H], h4 = hc[std::size_t(j) * H + 4], c = shell_count[j + 1];
+    per_shell[j] = h0 > 0 ? 2.0 * h4 / h0 : 0.0;
+    num += h4 * c;
+    den += h0 * c;
+  }
+  return den > 0 ? 2.0 * num / den : 0.0;
+}
+
+// tau_int of the linearised index over the full fine blocks, in samples.
+double index_tau_int(const BlockSums& blocks, const AnisotropyFit& fit, const LatticeMap& bins,
+                     const std::vector<double>& map) {
+  std::vector<double> x;
+  for (int b = 0; b < blocks.blocks(); ++b) {
+    if (blocks.count(b) != blocks.block_length()) continue;
+    double v = 0;
+    const double inv = 1.0 / double(blocks.count(b));
+    for (std::size_t i = 0; i < bins.bins.size(); ++i) {
+      const std::size_t k = bins.bins[i].index;
+      v += fit.gradient_j3[i] * (blocks.sum(b)[k] * inv / map[k] - 1.0);
+    }
+    x.push_back(v);
+  }
+  return std::max(0.5, integrated_autocorrelation_time(x) * double(blocks.block_length()));
+}
+
+// n_eff = n / (2 tau_int); jackknife groups of >= 5 tau_int samples where n allows, clamped to
+// [min_groups, max_groups] and to the blocks there are.
+ErrorSummary error_plan(std::int64_t n, double tau_int, int blocks, int min_groups, int max_groups) {
+  ErrorSummary err;
+  err.tau_int = tau_int;
+  err.n_effective = double(n) / (2.0 * err.tau_int);
+  const double target = std::ceil(5.0 * err.tau_int);
+  int groups = int(std::floor(double(n) / target));
+  err.long_enough = groups >= min_groups;
+  groups = std::min({std::max(groups, min_groups), max_groups, blocks});
+  err.groups = groups;
+  err.block_length = groups > 0 ? double(n) / groups : 0.0;
+  return err;
+}
+
+std::vector<double> part(const std::vector<double>& v, std::size_t off, std::size_t len) {
+  return std::vector<double>(v.begin() + std::ptrdiff_t(off), v.begin() + std::ptrdiff_t(off + len));
+}
+
+// The fit's values with their errors: each quoted error the larger of the fit's and the
+// jackknife's (jse from `off`: A_j, then index_j1, index_j3); the knot systematic, the cross-check.
+void fill_fit(AnisotropySummary& an, const AnisotropyFit& fit, const LatticeMap& bins, const std::vector<double>& jse,
+              std::size_t off) {
+  const int J = fit.shells;
+  an.shells = J;
+  an.A = fit.A;
+  an.A_se_fit = fit.A_se;
+  an.A_se_jackknife = part(jse, off, J);
+  an.A_se.resize(J);
+  for (int j = 0; j < J; ++j) an.A_se[j] = std::max(an.A_se_fit[j], an.A_se_jackknife[j]);
+  off += J;
+  an.index_j1_se_fit = fit.index_j1.se;
+  an.index_j1_se_jackknife = jse[off];
+  an.index_j1 = {fit.index_j1.A, std::max(fit.index_j1.se, jse[off])};
+  an.index_j3_se_fit = fit.index_j3.se;
+  an.index_j3_se_jackknife = jse[off + 1];
+  an.index_j3 = {fit.index_j3.A, std::max(fit.index_j3.se, jse[off + 1])};
+  an.n_bins = fit.n_bins;
+  an.iterations = fit.iterations;
+  an.converged = fit.converged;
+  const KnotSystematic ks = knot_systematic(bins, fit.index_j3.A);
+  an.index_j3_h07 = ks.index_h07;
+  an.index_j3_h14 = ks.index_h14;
+  an.systematic = ks.systematic;
+  an.cross_check = equal_radius_index(bins, 5);
+}
+
+void fill_failed_fit(AnisotropySummary& an) {
+  an.shells = 0;
+  an.index_j1 = an.index_j3 = an.cross_check = {kNaN, kNaN};
+  an.index_j3_h07 = an.index_j3_h14 = an.systematic = kNaN;
+  an.index_j1_se_fit = an.index_j1_se_jackknife = an.index_j3_se_fit = an.index_j3_se_jackknife = kNaN;
+}
+
+}  // namespace
+
+// Every estimate of a map as one vector [map, reductions, legacy per shell, legacy, fit A_j,
+// index_j1, index_j3]: of the mean map (central) and of each delete-one-group mean (jackknife).
 SpectrumSummary SpectrumStatistics::summary() const {
   SpectrumSummary out;
   const std::int64_t n = samples();
@@ -135,26 +227,12 @@ SpectrumSummary SpectrumStatistics::summary() const {
   if (out.ky_shift_mean.empty()) out.ky_shift_mean.assign(grid_, 0.0);
   const auto& shift = out.ky_shift_mean;
 
-  // legacy ratio 2<E cos4t>/<E> per shell and over all shells, from the reductions
-  auto legacy_of = [&](const std::vector<double>& red, std::vector<double>& per_shell) {
-    const double* hc = red.data() + S;
-    per_shell.assign(S, 0.0);
-    double num = 0, den = 0;
-    for (int j = 0; j < S; ++j) {
-      const double h0 = hc[std::size_t(j) * H], h4 = hc[std::size_t(j) * H + 4], c = shell_count_[j + 1];
-      per_shell[j] = h0 > 0 ? 2.0 * h4 / h0 : 0.0;
-      num += h4 * c;
-      den += h0 * c;
-    }
-    return den > 0 ? 2.0 * num / den : 0.0;
-  };
-  // every estimate of one map as one vector
   bool fit_ok = true;
   std::string fit_error;
   auto estimates = [&](const std::vector<double>& m, AnisotropyFit* keep, LatticeMap* keep_bins) {
     const std::vector<double> red = reduce(m);
     std::vector<double> leg;
-    const double legacy = legacy_of(red, leg);
+    const double legacy = legacy_ratio(red, S, H, shell_count_, leg);
     std::vector<double> v = m;
     v.insert(v.end(), red.begin(), red.end());
     v.insert(v.end(), leg.begin(), leg.end());
@@ -181,29 +259,11 @@ SpectrumSummary SpectrumStatistics::summary() const {
   const std::size_t G2 = out.map.size();
   const std::size_t red_size = std::size_t(S) * (1 + 2 * H) + 4 * std::size_t(na);
 
-  // tau_int of the linearised index over the fine blocks (full ones)
-  ErrorSummary& err = out.errors;
-  if (fit_ok && fit.shells >= 3 && blocks_.blocks() >= 4) {
-    std::vector<double> x;
-    for (int b = 0; b < blocks_.blocks(); ++b) {
-      if (blocks_.count(b) != blocks_.block_length()) continue;
-      double v = 0;
-      const double inv = 1.0 / double(blocks_.count(b));
-      for (std::size_t i = 0; i < bins.bins.size(); ++i) {
-        const std::size_t k = bins.bins[i].index;
-        v += fit.gradient_j3[i] * (blocks_.sum(b)[k] * inv / out.map[k] - 1.0);
-      }
-      x.push_back(v);
-    }
-    err.tau_int = std::max(0.5, integrated_autocorrelation_time(x) * double(blocks_.block_length()));
-  }
-  err.n_effective = double(n) / (2.0 * err.tau_int);
-  const double target = std::ceil(5.0 * err.tau_int);
-  int groups = int(std::floor(double(n) / target));
-  err.long_enough = groups >= kMinGroups;
-  groups = std::min({std::max(groups, kMinGroups), kMaxGroups, blocks_.blocks()});
-  err.groups = groups;
-  err.block_length = groups > 0 ? double(n) / groups : 0.0;
+  // jackknife groups of >= 5 tau_int samples where the samples allow
+  const double tau_int =
+      fit_ok && fit.shells >= 3 && blocks_.blocks() >= 4 ? index_tau_int(blocks_, fit, bins, out.map) : 0.5;
+  out.errors = error_plan(n, tau_int, blocks_.blocks(), kMinGroups, kMaxGroups);
+  const int groups = out.errors.groups;
   std::vector<double> jse(central.size(), 0.0);
   if (groups >= 2) {
     const auto g = group_blocks(blocks_, groups);
@@ -213,22 +273,16 @@ SpectrumSummary SpectrumStatistics::summary() const {
       return v;
     });
   }
-  auto part = [](const std::vector<double>& v, std::size_t off, std::size_t len) {
-    return std::vector<double>(v.begin() + std::ptrdiff_t(off), v.begin() + std::ptrdiff_t(off + len));
-  };
   out.map_se = part(jse, 0, G2);
   std::size_t off = G2;
-  out.shells = part(central, off, S);
-  out.shells_se = part(jse, off, S);
-  off += S;
-  out.harm_cos = part(central, off, std::size_t(S) * H);
-  out.harm_cos_se = part(jse, off, std::size_t(S) * H);
-  off += std::size_t(S) * H;
-  out.harm_sin = part(central, off, std::size_t(S) * H);
-  out.harm_sin_se = part(jse, off, std::size_t(S) * H);
-  off += std::size_t(S) * H;
-  out.axes = part(central, off, 4 * std::size_t(na));
-  out.axes_se = part(jse, off, 4 * std::size_t(na));
+  for (auto [value, se, len] : {std::tuple{&out.shells, &out.shells_se, std::size_t(S)},
+                                std::tuple{&out.harm_cos, &out.harm_cos_se, std::size_t(S) * H},
+                                std::tuple{&out.harm_sin, &out.harm_sin_se, std::size_t(S) * H},
+                                std::tuple{&out.axes, &out.axes_se, 4 * std::size_t(na)}}) {
+    *value = part(central, off, len);
+    *se = part(jse, off, len);
+    off += len;
+  }
   off = G2 + red_size;
   AnisotropySummary& an = out.anisotropy;
   an.legacy_shell = part(central, off, S);
@@ -236,164 +290,9 @@ SpectrumSummary SpectrumStatistics::summary() const {
   off += S;
   an.legacy = {central[off], jse[off]};
   off += 1;
-  if (!fit_ok) {
-    an.shells = 0;
-    an.index_j1 = an.index_j3 = an.cross_check = {kNaN, kNaN};
-    an.index_j3_h07 = an.index_j3_h14 = an.systematic = kNaN;
-    an.index_j1_se_fit = an.index_j1_se_jackknife = an.index_j3_se_fit = an.index_j3_se_jackknife = kNaN;
-    return out;
-  }
-  const int J = fit.shells;
-  an.shells = J;
-  an.A = fit.A;
-  an.A_se_fit = fit.A_se;
-  an.A_se_jackknife = part(jse, off, J);
-  an.A_se.resize(J);
-  for (int j = 0; j < J; ++j) an.A_se[j] = std::max(an.A_se_fit[j], an.A_se_jackknife[j]);
-  off += J;
-  an.index_j1_se_fit = fit.index_j1.se;
-  an.index_j1_se_jackknife = jse[off];
-  an.index_j1 = {fit.index_j1.A, std::max(fit.index_j1.se, jse[off])};
-  an.index_j3_se_fit = fit.index_j3.se;
-  an.index_j3_se_jackknife = jse[off + 1];
-  an.index_j3 = {fit.index_j3.A, std::max(fit.index_j3.se, jse[off + 1])};
-  an.n_bins = fit.n_bins;
-  an.iterations = fit.iterations;
-  an.converged = fit.converged;
-  const KnotSystematic ks = knot_systematic(bins, fit.index_j3.A);
-  an.index_j3_h07 = ks.index_h07;
-  an.index_j3_h14 = ks.index_h14;
-  an.systematic = ks.systematic;
-  an.cross_check = equal_radius_index(bins, 5);
+  if (fit_ok) fill_fit(an, fit, bins, jse, off);
+  else fill_failed_fit(an);
   return out;
-}
-
-void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta) const {
-  write(path, meta, summary());
-}
-
-void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta, const SpectrumSummary& s) const {
-  if (samples() == 0) throw std::runtime_error(path + ": no spectrum samples to write (strain window?)");
-  const int G = grid_, S = n_shells_, na = K_ - 1;
-  const AnisotropySummary& an = s.anisotropy;
-  io::write_hdf5_atomically(path, [&](io::H5File& f) {
-    io::write_format_attrs(f, "sheardem-spectrum", 2);
-    f.write_attr("/", "n_particles", std::int64_t(n_));
-    f.write_attr("/", "box_length", L_);
-    f.write_attr("/", "mass", mass_);
-    f.write_attr("/", "grid", std::int64_t(G));
-    f.write_attr("/", "n_samples", std::int64_t(samples()));
-    f.write_attr("/", "method", meta.method);
-    f.write_attr("/", "tolerance", meta.tolerance);
-    f.write_attr("/", "kernel_width", std::int64_t(meta.kernel_width));
-    f.write_attr("/", "kernel_beta", meta.beta);
-    f.write_attr("/", "oversampling", meta.oversampling);
-    f.write_attr("/", "fine_grid_nx", std::int64_t(meta.fine_nx));
-    f.write_attr("/", "fine_grid_ny", std::int64_t(meta.fine_ny));
-    f.write_attr("/", "error_bound", meta.error_bound);
-    f.write_attr("/", "error_estimate", max_error_);
-    f.write_attr("/", "strain_min", meta.strain_min);
-    f.write_attr("/", "strain_max", meta.strain_max);
-    f.write_attr("/", "source", meta.source);
-    std::vector<double> k(G);
-    std::vector<std::int64_t> idx(G);
-    for (int a = -K_; a < K_; ++a) {
-      k[a + K_] = 2.0 * kPi / L_ * a;
-      idx[a + K_] = a;
-    }
-    f.write_1d("/grid/kx", k);
-    f.write_1d("/grid/ky", k);
-    f.write_1d("/grid/index", idx);
-    f.write_1d("/grid/ky_shift_mean", s.ky_shift_mean);
-    f.write_2d("/map/E", s.map, G, G);
-    f.write_2d("/map/E_se", s.map_se, G, G);
-    std::vector<double> ks(S), cnt(S);
-    for (int j = 1; j <= S; ++j) {
-      ks[j - 1] = 2.0 * kPi / L_ * j;
-      cnt[j - 1] = shell_count_[j];
-    }
-    f.write_1d("/shells/k", ks);
-    f.write_1d("/shells/count", cnt);
-    f.write_1d("/shells/E", s.shells);
-    f.write_1d("/shells/E_se", s.shells_se);
-    f.write_2d("/shells/harmonic_cos", s.harm_cos, S, kHarmonics);
-    f.write_2d("/shells/harmonic_cos_se", s.harm_cos_se, S, kHarmonics);
-    f.write_2d("/shells/harmonic_sin", s.harm_sin, S, kHarmonics);
-    f.write_2d("/shells/harmonic_sin_se", s.harm_sin_se, S, kHarmonics);
-    f.write_1d("/shells/anisotropy_legacy", an.legacy_shell);
-    f.write_1d("/shells/anisotropy_legacy_se", an.legacy_shell_se);
-    f.write_1d("/anisotropy_index", std::vector<double>{an.index_j3.A});
-    f.write_1d("/anisotropy_index_se", std::vector<double>{an.index_j3.se});
-    const int J = an.shells;
-    std::vector<double> shell(J), kj(J);
-    for (int j = 1; j <= J; ++j) {
-      shell[j - 1] = j;
-      kj[j - 1] = 2.0 * kPi / L_ * j;
-    }
-    f.write_1d("/anisotropy/shell", shell);
-    f.write_1d("/anisotropy/k", kj);
-    f.write_1d("/anisotropy/A", an.A);
-    f.write_1d("/anisotropy/A_se", an.A_se);
-    f.write_1d("/anisotropy/A_se_fit", an.A_se_fit);
-    f.write_1d("/anisotropy/A_se_jackknife", an.A_se_jackknife);
-    auto one = [&](const std::string& name, double v) { f.write_1d("/anisotropy/" + name, std::vector<double>{v}); };
-    one("index_j1", an.index_j1.A);
-    one("index_j1_se", an.index_j1.se);
-    one("index_j1_se_fit", an.index_j1_se_fit);
-    one("index_j1_se_jackknife", an.index_j1_se_jackknife);
-    one("index_j3", an.index_j3.A);
-    one("index_j3_se", an.index_j3.se);
-    one("index_j3_se_fit", an.index_j3_se_fit);
-    one("index_j3_se_jackknife", an.index_j3_se_jackknife);
-    one("index_j3_h07", an.index_j3_h07);
-    one("index_j3_h14", an.index_j3_h14);
-    one("systematic", an.systematic);
-    one("cross_check_index", an.cross_check.A);
-    one("cross_check_index_se", an.cross_check.se);
-    one("legacy_index", an.legacy.A);
-    one("legacy_index_se", an.legacy.se);
-    f.write_attr("/anisotropy", "method", "spline-log-fit");
-    f.write_attr("/anisotropy", "knot_spacing", an.knot_spacing);
-    f.write_attr("/anisotropy", "n_bins", std::int64_t(an.n_bins));
-    f.write_attr("/anisotropy", "iterations", std::int64_t(an.iterations));
-    f.write_attr("/anisotropy", "converged", std::int64_t(an.converged ? 1 : 0));
-    const ErrorSummary& e = s.errors;
-    f.write_1d("/errors/tau_int", std::vector<double>{e.tau_int});
-    f.write_1d("/errors/n_effective", std::vector<double>{e.n_effective});
-    f.write_1d("/errors/n_blocks", std::vector<double>{double(e.groups)});
-    f.write_1d("/errors/block_length", std::vector<double>{e.block_length});
-    f.write_1d("/errors/blocks_long_enough", std::vector<double>{e.long_enough ? 1.0 : 0.0});
-    std::vector<double> bmaps, bcount;
-    for (int b = 0; b < blocks_.blocks(); ++b) {
-      const double inv = 1.0 / double(blocks_.count(b));
-      for (double v : blocks_.sum(b)) bmaps.push_back(v * inv);
-      bcount.push_back(double(blocks_.count(b)));
-    }
-    f.write_2d("/blocks/E", bmaps, std::size_t(blocks_.blocks()), std::size_t(G) * G);
-    f.write_1d("/blocks/count", bcount);
-    std::vector<double> kax(na), kdg(na);
-    for (int n = 1; n <= na; ++n) {
-      kax[n - 1] = 2.0 * kPi / L_ * n;
-      kdg[n - 1] = std::sqrt(2.0) * kax[n - 1];
-    }
-    auto part = [&](const std::vector<double>& v, int p) {
-      return std::vector<double>(v.begin() + std::ptrdiff_t(p) * na, v.begin() + std::ptrdiff_t(p + 1) * na);
-    };
-    f.write_1d("/axes/k", kax);
-    f.write_1d("/axes/E_kx", part(s.axes, 0));
-    f.write_1d("/axes/E_kx_se", part(s.axes_se, 0));
-    f.write_1d("/axes/E_ky", part(s.axes, 1));
-    f.write_1d("/axes/E_ky_se", part(s.axes_se, 1));
-    f.write_1d("/axes/k_diagonal", kdg);
-    f.write_1d("/axes/E_diagonal", part(s.axes, 2));
-    f.write_1d("/axes/E_diagonal_se", part(s.axes_se, 2));
-    f.write_1d("/axes/E_antidiagonal", part(s.axes, 3));
-    f.write_1d("/axes/E_antidiagonal_se", part(s.axes_se, 3));
-    f.write_1d("/samples/strain", strain_);
-    f.write_1d("/samples/le_offset", offset_);
-    f.write_1d("/samples/temperature", temperature_);
-    f.write_1d("/samples/error_estimate", error_);
-  });
 }
 
 std::map<std::string, std::vector<double>> SpectrumStatistics::state() const {

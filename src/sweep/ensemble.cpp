@@ -157,77 +157,75 @@ void write_dataset(io::H5File& f, const std::string& name, const Dataset& d) {
   }
 }
 
-}  // namespace
+// Mean and standard error over seeds of the float64 dataset `name` (core/stats.hpp's RunningStats,
+// var with n - 1).
+RunningStats over_seeds(const std::vector<SpectrumFile>& files, const std::string& name) {
+  RunningStats st;
+  for (const auto& s : files) st.add(s.datasets.at(name).d);
+  return st;
+}
 
-void write_seed_ensemble(const std::vector<std::string>& seed_files, const std::vector<std::uint64_t>& seeds,
-                         const std::string& out_path) {
-  if (seed_files.empty() || seed_files.size() != seeds.size())
-    throw std::invalid_argument("write_seed_ensemble: one spectrum file per seed, at least one");
-  std::vector<SpectrumFile> files;
-  for (const auto& path : seed_files) files.push_back(read_spectrum(path));
+// The ensemble's dataset `name` (docs/output-format.md "Sweeps"; ensemble.hpp says which rule when).
+Dataset combine_dataset(const std::vector<SpectrumFile>& files, const std::string& name, const Dataset& d) {
   const SpectrumFile& ref = files.front();
-  for (const auto& s : files) check_compatible(ref, s);
   const std::size_t n = files.size();
-
-  // Mean and standard error over seeds of the float64 dataset `name` (core/stats.hpp's RunningStats,
-  // var with n - 1).
-  auto over_seeds = [&](const std::string& name) {
-    RunningStats st;
-    for (const auto& s : files) st.add(s.datasets.at(name).d);
-    return st;
-  };
-
-  std::map<std::string, Dataset> out;
-  for (const auto& [name, d] : ref.datasets) {
-    const bool has_se = ref.datasets.count(name + "_se") > 0;
-    const std::string base = ends_with(name, "_se") ? name.substr(0, name.size() - 3) : "";
-    Dataset r = d;
-    if (name.rfind("/samples/", 0) == 0) {
-      r.d.clear();
-      r.i.clear();
-      for (const auto& s : files) {
-        const Dataset& x = s.datasets.at(name);
-        r.d.insert(r.d.end(), x.d.begin(), x.d.end());
-        r.i.insert(r.i.end(), x.i.begin(), x.i.end());
-      }
-      r.shape[0] = d.integer ? r.i.size() : r.d.size();
-      if (r.shape.size() == 2 && r.shape[1] > 0) r.shape[0] /= r.shape[1];
-    } else if (n == 1 || d.integer) {
-      // one seed: its values and SEs; integers (grid/index) are equal in every seed (checked below)
-      for (const auto& s : files)
-        if (s.datasets.at(name).i != d.i)
-          throw std::runtime_error(fmt::format("{}: {}: differs from {}", s.path, name, ref.path));
-    } else if (!base.empty() && ref.datasets.count(base) > 0 && !ref.datasets.at(base).integer) {
-      // the larger of the scatter over seeds and the seeds' own errors propagated to their mean
-      // (seed_ensemble_se: two close seeds must not make a "300 sigma")
-      r.d = over_seeds(base).standard_error();
-      for (std::size_t k = 0; k < r.d.size(); ++k) {
-        double within = 0;
-        for (const auto& f : files) within += f.datasets.at(name).d[k] * f.datasets.at(name).d[k];
-        r.d[k] = seed_ensemble_se(r.d[k], within, n);
-      }
-    } else if (has_se) {
-      r.d = over_seeds(name).mean();
-    } else {
-      const bool equal = std::all_of(files.begin(), files.end(), [&](const SpectrumFile& s) {
-        return s.datasets.at(name).d == d.d;
-      });
-      if (!equal) r.d = over_seeds(name).mean();  // grid/ky_shift_mean; the k grids are equal
+  const bool has_se = ref.datasets.count(name + "_se") > 0;
+  const std::string base = ends_with(name, "_se") ? name.substr(0, name.size() - 3) : "";
+  Dataset r = d;
+  if (name.rfind("/samples/", 0) == 0) {
+    r.d.clear();
+    r.i.clear();
+    for (const auto& s : files) {
+      const Dataset& x = s.datasets.at(name);
+      r.d.insert(r.d.end(), x.d.begin(), x.d.end());
+      r.i.insert(r.i.end(), x.i.begin(), x.i.end());
     }
-    out[name] = std::move(r);
-  }
-  if (ref.datasets.count("/samples/seed") == 0) {
-    Dataset sd;
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto it = files[k].datasets.find("/samples/strain");
-      const std::size_t count = it == files[k].datasets.end() ? 0 : it->second.d.size();
-      sd.i.insert(sd.i.end(), count, std::int64_t(seeds[k]));
+    r.shape[0] = d.integer ? r.i.size() : r.d.size();
+    if (r.shape.size() == 2 && r.shape[1] > 0) r.shape[0] /= r.shape[1];
+  } else if (n == 1 || d.integer) {
+    // one seed: its values and SEs; integers (grid/index) are equal in every seed (checked below)
+    for (const auto& s : files)
+      if (s.datasets.at(name).i != d.i)
+        throw std::runtime_error(fmt::format("{}: {}: differs from {}", s.path, name, ref.path));
+  } else if (!base.empty() && ref.datasets.count(base) > 0 && !ref.datasets.at(base).integer) {
+    // the larger of the scatter over seeds and the seeds' own errors propagated to their mean
+    // (seed_ensemble_se: two close seeds must not make a "300 sigma")
+    r.d = over_seeds(files, base).standard_error();
+    for (std::size_t k = 0; k < r.d.size(); ++k) {
+      double within = 0;
+      for (const auto& f : files) within += f.datasets.at(name).d[k] * f.datasets.at(name).d[k];
+      r.d[k] = seed_ensemble_se(r.d[k], within, n);
     }
-    sd.integer = true;
-    sd.shape = {sd.i.size()};
-    out["/samples/seed"] = std::move(sd);
+  } else if (has_se) {
+    r.d = over_seeds(files, name).mean();
+  } else {
+    const bool equal = std::all_of(files.begin(), files.end(), [&](const SpectrumFile& s) {
+      return s.datasets.at(name).d == d.d;
+    });
+    if (!equal) r.d = over_seeds(files, name).mean();  // grid/ky_shift_mean; the k grids are equal
   }
+  return r;
+}
 
+// /samples/seed: the seed of every sample, when the seed files do not have one already.
+Dataset sample_seeds(const std::vector<SpectrumFile>& files, const std::vector<std::uint64_t>& seeds) {
+  Dataset sd;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const auto it = files[k].datasets.find("/samples/strain");
+    const std::size_t count = it == files[k].datasets.end() ? 0 : it->second.d.size();
+    sd.i.insert(sd.i.end(), count, std::int64_t(seeds[k]));
+  }
+  sd.integer = true;
+  sd.shape = {sd.i.size()};
+  return sd;
+}
+
+// The root attributes of the first seed (n_samples summed, error_estimate the largest), the
+// ensemble's own, the datasets, the first seed's object attributes.
+void write_ensemble_file(const std::string& out_path, const std::vector<SpectrumFile>& files,
+                         const std::vector<std::uint64_t>& seeds, const std::map<std::string, Dataset>& out) {
+  const SpectrumFile& ref = files.front();
+  const std::size_t n = files.size();
   std::int64_t n_samples = 0;
   double error_estimate = -1;
   bool have_error = false;
@@ -257,6 +255,22 @@ void write_seed_ensemble(const std::vector<std::string>& seed_files, const std::
       if (f.exists(object))
         for (const auto& [name, a] : attrs) write_attr(f, object, name, a);
   });
+}
+
+}  // namespace
+
+void write_seed_ensemble(const std::vector<std::string>& seed_files, const std::vector<std::uint64_t>& seeds,
+                         const std::string& out_path) {
+  if (seed_files.empty() || seed_files.size() != seeds.size())
+    throw std::invalid_argument("write_seed_ensemble: one spectrum file per seed, at least one");
+  std::vector<SpectrumFile> files;
+  for (const auto& path : seed_files) files.push_back(read_spectrum(path));
+  const SpectrumFile& ref = files.front();
+  for (const auto& s : files) check_compatible(ref, s);
+  std::map<std::string, Dataset> out;
+  for (const auto& [name, d] : ref.datasets) out[name] = combine_dataset(files, name, d);
+  if (ref.datasets.count("/samples/seed") == 0) out["/samples/seed"] = sample_seeds(files, seeds);
+  write_ensemble_file(out_path, files, seeds, out);
 }
 
 }  // namespace sheardem::sweep

@@ -112,6 +112,165 @@ Coefficients coefficients(const Params& p) {
   return c;
 }
 
+namespace {
+
+// Fig. 6: lambda0^(l) along k = m dk e_x (L0 is isotropic), numerical and small-k; rows m, columns l.
+struct RelaxationLine {
+  std::vector<double> k, lam_re, lam_im, sk_re, sk_im, tau, tau_sk;
+  bool mode1_slowest = true;  // tau_1 the largest at every k
+};
+
+RelaxationLine relaxation_line(const Coefficients& c, double dk, std::size_t n) {
+  RelaxationLine r;
+  r.k.resize(n);
+  for (auto* v : {&r.lam_re, &r.lam_im, &r.sk_re, &r.sk_im, &r.tau, &r.tau_sk}) v->resize(4 * n);
+  for (std::size_t m = 0; m < n; ++m) {
+    const double k = dk * static_cast<double>(m + 1);
+    r.k[m] = k;
+    const auto num = numerical_L0_modes(c, k, 0);
+    const auto ref = small_k_eigenvalues(c, k, 0);
+    const auto tn = relaxation_times(num.lambda), tr = relaxation_times(ref);
+    for (int l = 0; l < 4; ++l) {
+      r.lam_re[4 * m + l] = num.lambda[l].real(), r.lam_im[4 * m + l] = num.lambda[l].imag();
+      r.sk_re[4 * m + l] = ref[l].real(), r.sk_im[4 * m + l] = ref[l].imag();
+      r.tau[4 * m + l] = tn[l], r.tau_sk[4 * m + l] = tr[l];
+    }
+    if (!(tn[0] > tn[1] && tn[0] > tn[2] && tn[0] > tn[3])) r.mode1_slowest = false;
+  }
+  return r;
+}
+
+// Fig. 3 b-d: E_l on the lab-frame grid k = 2 pi (n_x, n_y) / L; rows k_y, columns k_x; E[4] the
+// leading order of E_1.
+struct PaperSpectra {
+  std::vector<double> kaxis;
+  std::vector<std::vector<double>> E;
+};
+
+PaperSpectra paper_spectra(const Coefficients& c, double dk, std::size_t n, double fd_step) {
+  PaperSpectra ps;
+  const std::size_t side = 2 * n + 1;
+  ps.kaxis.resize(side);
+  for (std::size_t i = 0; i < side; ++i)
+    ps.kaxis[i] = dk * (static_cast<double>(i) - static_cast<double>(n));
+  ps.E.assign(5, std::vector<double>(side * side));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t iy = 0; iy < side; ++iy)
+    for (std::size_t ix = 0; ix < side; ++ix) {
+      const std::size_t at = iy * side + ix;
+      const double kx = ps.kaxis[ix], ky = ps.kaxis[iy];
+      if (kx == 0 && ky == 0) {
+        for (auto& e : ps.E) e[at] = nan;
+        continue;
+      }
+      const auto El = mode_spectra(c, kx, ky, fd_step);
+      for (int l = 0; l < 4; ++l) ps.E[l][at] = El[l];
+      const Mat4 tab = table_one(c, kx, ky);  // THEORY.md 5: eps^2 [(f2^(1))^2 + 2 (g3^(1))^2]
+      ps.E[4][at] = c.eps * c.eps * (std::norm(tab(1, 0)) + 2 * std::pow(tab(2, 0).imag(), 2));
+    }
+  return ps;
+}
+
+void write_closure(io::H5File& f, const ClosureSpec& spec, const MuC& mu_c, const Coefficients& c) {
+  f.create_group("/closure");
+  f.write_attr("/closure", "kinetic", name_of(spec.kinetic));
+  f.write_attr("/closure", "contact", name_of(spec.contact));
+  f.write_attr("/closure", "mu_c", spec.mu_c);
+  f.write_attr("/closure", "mu_c_source", mu_c.source);
+  f.write_attr("/closure", "mu_c_mean", mu_c.mean);
+  f.write_attr("/closure", "mu_c_se", mu_c.se);
+  f.write_attr("/closure", "mu_c_shift_se", mu_c.shift_se);
+  if (mu_c.source != "deck") {
+    f.write_attr("/closure", "mu_c_strain_lo", mu_c.strain_lo);
+    f.write_attr("/closure", "mu_c_strain_hi", mu_c.strain_hi);
+    f.write_attr("/closure", "mu_c_rows", mu_c.rows);
+  }
+  f.write_attr("/closure", "e_n", spec.e_n);
+  f.write_attr("/closure", "k_n", spec.k_n);
+  f.write_attr("/closure", "a0", spec.a0_over_kn * spec.k_n);
+  f.write_attr("/closure", "phi_inf", spec.phi_inf);
+  f.write_attr("/closure", "phi_c", spec.phi_c);
+  if (spec.kinetic != Kinetic::given) {
+    f.write_attr("/closure", "G", pair_G(c.phi0));
+    f.write_attr("/closure", "G_prime", pair_G_prime(c.phi0));
+    f.write_attr("/closure", "p_con", p_con(spec, c.phi0));
+  }
+}
+
+void write_coefficients_and_relaxation(io::H5File& f, const Coefficients& c, const RelaxationLine& r, double dk,
+                                       std::size_t n) {
+  f.create_group("/coefficients");
+  const std::pair<const char*, double> values[] = {
+      {"phi0", c.phi0}, {"theta0", c.theta0}, {"eps", c.eps}, {"p0", c.p0},
+      {"p_phi", c.p_phi}, {"p_theta", c.p_theta}, {"eta0", c.eta0}, {"eta_phi", c.eta_phi},
+      {"eta_theta", c.eta_theta}, {"xi0", c.xi0}, {"kappa0", c.kappa0}, {"chi0", c.chi0},
+      {"chi_phi", c.chi_phi}, {"chi_theta", c.chi_theta}, {"omega_phi", c.omega_phi},
+      {"omega_theta", c.omega_theta}, {"J", c.J()}, {"A", c.A()}, {"R", c.R()}};
+  for (const auto& [name, v] : values) f.write_attr("/coefficients", name, v);
+  f.write_attr("/coefficients", "mode1_slowest", static_cast<std::int64_t>(r.mode1_slowest));
+  f.write_1d("/relaxation/k", r.k);
+  f.write_attr("/relaxation/k", "dk", dk);
+  f.write_2d("/relaxation/lambda_re", r.lam_re, n, 4);
+  f.write_2d("/relaxation/lambda_im", r.lam_im, n, 4);
+  f.write_2d("/relaxation/small_k_re", r.sk_re, n, 4);
+  f.write_2d("/relaxation/small_k_im", r.sk_im, n, 4);
+  f.write_2d("/relaxation/tau", r.tau, n, 4);
+  f.write_2d("/relaxation/tau_small_k", r.tau_sk, n, 4);
+}
+
+void write_paper_spectra(io::H5File& f, const PaperSpectra& ps, std::size_t side) {
+  f.write_1d("/spectra/kx", ps.kaxis);
+  f.write_1d("/spectra/ky", ps.kaxis);
+  for (int l = 0; l < 4; ++l) f.write_2d(fmt::format("/spectra/E{}", l + 1), ps.E[l], side, side);
+  f.write_2d("/spectra/E1_leading", ps.E[4], side, side);
+  f.write_attr("/spectra", "construction",
+               "paper: first order on the small-k basis of App. C/D, Eqs. (6)-(8)");
+}
+
+// Issue 12: exact modes, first order on the exact L0 basis, fluctuation spectrum, validity.
+void write_issue12_maps(io::H5File& f, const TheoryMaps& maps, const TheoryParams& t, const Coefficients& c,
+                        const NoiseSpec& noise, const SolverSpec& solver, std::size_t side) {
+  write_modes(f, "/exact", maps.exact, side,
+              t.omega_block ? "exact eigenvectors of L(k) (B19) at fixed k"
+                            : "exact eigenvectors of L0 + eps L1 at fixed k (omega_block = false)");
+  f.write_attr("/exact", "omega_block", static_cast<std::int64_t>(t.omega_block));
+  f.write_attr("/exact", "max_continuity_residual", maps.exact.max_continuity_residual);
+  write_modes(f, "/exact_L0L1", maps.exact_L0L1, side, "exact eigenvectors of L0 + eps L1 at fixed k");
+  f.write_attr("/exact_L0L1", "max_continuity_residual", maps.exact_L0L1.max_continuity_residual);
+  write_modes(f, "/first_order_exact_L0", maps.first_order_exact_L0, side,
+              "first order in eps on the exact L0 eigenbasis, Pi with k_x d/dk_y (B36, D7)");
+
+  const FluctuationMaps& fl = maps.fluctuation;
+  f.create_group("/fluctuation");
+  f.write_2d("/fluctuation/E", fl.E, side, side);
+  f.write_2d("/fluctuation/steps", fl.steps, side, side);
+  f.write_attr("/fluctuation", "noise", name_of(noise.model));
+  f.write_attr("/fluctuation", "noise_description", description_of(noise.model));
+  f.write_attr("/fluctuation", "noise_shear_amplitude", noise.shear_amplitude);
+  f.write_attr("/fluctuation", "operator", t.omega_block ? "L (B19) along k_y(t) = k_y0 - eps k_x t"
+                                                         : "L0 + eps L1 (omega block off) along k_y(t) = k_y0 - eps k_x t");
+  f.write_attr("/fluctuation", "omega_block", static_cast<std::int64_t>(t.omega_block));
+  f.write_attr("/fluctuation", "E_equipartition", t.box_length * t.box_length * c.theta0);
+  f.write_attr("/fluctuation", "k_step", solver.k_step);
+  f.write_attr("/fluctuation", "unconverged", fl.unconverged);
+
+  const ValidityMaps& v = maps.validity;
+  f.create_group("/validity");
+  f.write_attr("/validity", "k_exceptional", v.k_exceptional);
+  f.write_attr("/validity", "k_exceptional_numerical", v.k_exceptional_numerical);
+  f.write_attr("/validity", "P", v.P);
+  f.write_attr("/validity", "max_eps_a", v.max_eps_a);
+  f.write_attr("/validity", "max_eps_a_exact_L0", v.max_eps_a_exact_L0);
+  f.write_attr("/validity", "max_continuity_residual_paper", v.max_continuity_paper);
+  f.write_2d("/validity/eps_a", v.eps_a_paper, side, side);
+  f.write_2d("/validity/growing", v.growing, side, side);
+  f.write_2d("/validity/growing_L0L1", v.growing_L0L1, side, side);
+  f.write_2d("/validity/merge12", v.merge12, side, side);
+  f.write_2d("/validity/merge12_L0L1", v.merge12_L0L1, side, side);
+}
+
+}  // namespace
+
 StageSummary run_theory_stage(const Params& p) {
   StageSummary out;
   const Coefficients c = coefficients(p);
@@ -121,47 +280,11 @@ StageSummary run_theory_stage(const Params& p) {
   out.mu_c = mu_c_of(t);
   const double dk = 2 * kPi / t.box_length;
   const auto n = static_cast<std::size_t>(t.n_modes);
-
-  // Fig. 6: lambda0^(l) along k = m dk e_x (L0 is isotropic), numerical and small-k.
-  std::vector<double> k_line(n), lam_re(4 * n), lam_im(4 * n), sk_re(4 * n), sk_im(4 * n),
-      tau(4 * n), tau_sk(4 * n);
-  out.mode1_slowest = true;
-  for (std::size_t m = 0; m < n; ++m) {
-    const double k = dk * static_cast<double>(m + 1);
-    k_line[m] = k;
-    const auto num = numerical_L0_modes(c, k, 0);
-    const auto ref = small_k_eigenvalues(c, k, 0);
-    const auto tn = relaxation_times(num.lambda), tr = relaxation_times(ref);
-    for (int l = 0; l < 4; ++l) {
-      lam_re[4 * m + l] = num.lambda[l].real(), lam_im[4 * m + l] = num.lambda[l].imag();
-      sk_re[4 * m + l] = ref[l].real(), sk_im[4 * m + l] = ref[l].imag();
-      tau[4 * m + l] = tn[l], tau_sk[4 * m + l] = tr[l];
-    }
-    if (!(tn[0] > tn[1] && tn[0] > tn[2] && tn[0] > tn[3])) out.mode1_slowest = false;
-  }
-
-  // Fig. 3 b-d: E_l on the lab-frame grid k = 2 pi (n_x, n_y) / L; rows k_y, columns k_x.
   const std::size_t side = 2 * n + 1;
-  std::vector<double> kaxis(side);
-  for (std::size_t i = 0; i < side; ++i)
-    kaxis[i] = dk * (static_cast<double>(i) - static_cast<double>(n));
-  std::vector<std::vector<double>> E(5, std::vector<double>(side * side));
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t iy = 0; iy < side; ++iy)
-    for (std::size_t ix = 0; ix < side; ++ix) {
-      const std::size_t at = iy * side + ix;
-      const double kx = kaxis[ix], ky = kaxis[iy];
-      if (kx == 0 && ky == 0) {
-        for (auto& e : E) e[at] = nan;
-        continue;
-      }
-      const auto El = mode_spectra(c, kx, ky, t.fd_step);
-      for (int l = 0; l < 4; ++l) E[l][at] = El[l];
-      const Mat4 tab = table_one(c, kx, ky);  // THEORY.md 5: eps^2 [(f2^(1))^2 + 2 (g3^(1))^2]
-      E[4][at] = c.eps * c.eps * (std::norm(tab(1, 0)) + 2 * std::pow(tab(2, 0).imag(), 2));
-    }
+  const RelaxationLine line = relaxation_line(c, dk, n);
+  out.mode1_slowest = line.mode1_slowest;
+  const PaperSpectra paper = paper_spectra(c, dk, n, t.fd_step);
 
-  // Issue 12: exact modes, first order on the exact L0 basis, fluctuation spectrum, validity.
   const NoiseSpec noise{noise_from_name(t.noise), t.noise_shear_amplitude};
   SolverSpec solver;
   solver.k_step = t.fluctuation_k_step;
@@ -178,90 +301,10 @@ StageSummary run_theory_stage(const Params& p) {
     io::write_format_attrs(f, "sheardem-theory", 1);
     f.write_attr("/", "stage", "theory");
     f.write_attr("/", "resolved_deck", deck);
-    f.create_group("/closure");
-    f.write_attr("/closure", "kinetic", name_of(spec.kinetic));
-    f.write_attr("/closure", "contact", name_of(spec.contact));
-    f.write_attr("/closure", "mu_c", spec.mu_c);
-    f.write_attr("/closure", "mu_c_source", out.mu_c.source);
-    f.write_attr("/closure", "mu_c_mean", out.mu_c.mean);
-    f.write_attr("/closure", "mu_c_se", out.mu_c.se);
-    f.write_attr("/closure", "mu_c_shift_se", out.mu_c.shift_se);
-    if (out.mu_c.source != "deck") {
-      f.write_attr("/closure", "mu_c_strain_lo", out.mu_c.strain_lo);
-      f.write_attr("/closure", "mu_c_strain_hi", out.mu_c.strain_hi);
-      f.write_attr("/closure", "mu_c_rows", out.mu_c.rows);
-    }
-    f.write_attr("/closure", "e_n", spec.e_n);
-    f.write_attr("/closure", "k_n", spec.k_n);
-    f.write_attr("/closure", "a0", spec.a0_over_kn * spec.k_n);
-    f.write_attr("/closure", "phi_inf", spec.phi_inf);
-    f.write_attr("/closure", "phi_c", spec.phi_c);
-    if (spec.kinetic != Kinetic::given) {
-      f.write_attr("/closure", "G", pair_G(c.phi0));
-      f.write_attr("/closure", "G_prime", pair_G_prime(c.phi0));
-      f.write_attr("/closure", "p_con", p_con(spec, c.phi0));
-    }
-    f.create_group("/coefficients");
-    const std::pair<const char*, double> values[] = {
-        {"phi0", c.phi0}, {"theta0", c.theta0}, {"eps", c.eps}, {"p0", c.p0},
-        {"p_phi", c.p_phi}, {"p_theta", c.p_theta}, {"eta0", c.eta0}, {"eta_phi", c.eta_phi},
-        {"eta_theta", c.eta_theta}, {"xi0", c.xi0}, {"kappa0", c.kappa0}, {"chi0", c.chi0},
-        {"chi_phi", c.chi_phi}, {"chi_theta", c.chi_theta}, {"omega_phi", c.omega_phi},
-        {"omega_theta", c.omega_theta}, {"J", c.J()}, {"A", c.A()}, {"R", c.R()}};
-    for (const auto& [name, v] : values) f.write_attr("/coefficients", name, v);
-    f.write_attr("/coefficients", "mode1_slowest", static_cast<std::int64_t>(out.mode1_slowest));
-    f.write_1d("/relaxation/k", k_line);
-    f.write_attr("/relaxation/k", "dk", dk);
-    f.write_2d("/relaxation/lambda_re", lam_re, n, 4);
-    f.write_2d("/relaxation/lambda_im", lam_im, n, 4);
-    f.write_2d("/relaxation/small_k_re", sk_re, n, 4);
-    f.write_2d("/relaxation/small_k_im", sk_im, n, 4);
-    f.write_2d("/relaxation/tau", tau, n, 4);
-    f.write_2d("/relaxation/tau_small_k", tau_sk, n, 4);
-    f.write_1d("/spectra/kx", kaxis);
-    f.write_1d("/spectra/ky", kaxis);
-    for (int l = 0; l < 4; ++l) f.write_2d(fmt::format("/spectra/E{}", l + 1), E[l], side, side);
-    f.write_2d("/spectra/E1_leading", E[4], side, side);
-    f.write_attr("/spectra", "construction",
-                 "paper: first order on the small-k basis of App. C/D, Eqs. (6)-(8)");
-
-    write_modes(f, "/exact", maps.exact, side,
-                t.omega_block ? "exact eigenvectors of L(k) (B19) at fixed k"
-                              : "exact eigenvectors of L0 + eps L1 at fixed k (omega_block = false)");
-    f.write_attr("/exact", "omega_block", static_cast<std::int64_t>(t.omega_block));
-    f.write_attr("/exact", "max_continuity_residual", maps.exact.max_continuity_residual);
-    write_modes(f, "/exact_L0L1", maps.exact_L0L1, side, "exact eigenvectors of L0 + eps L1 at fixed k");
-    f.write_attr("/exact_L0L1", "max_continuity_residual", maps.exact_L0L1.max_continuity_residual);
-    write_modes(f, "/first_order_exact_L0", maps.first_order_exact_L0, side,
-                "first order in eps on the exact L0 eigenbasis, Pi with k_x d/dk_y (B36, D7)");
-
-    const FluctuationMaps& fl = maps.fluctuation;
-    f.create_group("/fluctuation");
-    f.write_2d("/fluctuation/E", fl.E, side, side);
-    f.write_2d("/fluctuation/steps", fl.steps, side, side);
-    f.write_attr("/fluctuation", "noise", name_of(noise.model));
-    f.write_attr("/fluctuation", "noise_description", description_of(noise.model));
-    f.write_attr("/fluctuation", "noise_shear_amplitude", noise.shear_amplitude);
-    f.write_attr("/fluctuation", "operator", t.omega_block ? "L (B19) along k_y(t) = k_y0 - eps k_x t"
-                                                           : "L0 + eps L1 (omega block off) along k_y(t) = k_y0 - eps k_x t");
-    f.write_attr("/fluctuation", "omega_block", static_cast<std::int64_t>(t.omega_block));
-    f.write_attr("/fluctuation", "E_equipartition", t.box_length * t.box_length * c.theta0);
-    f.write_attr("/fluctuation", "k_step", solver.k_step);
-    f.write_attr("/fluctuation", "unconverged", fl.unconverged);
-
-    const ValidityMaps& v = maps.validity;
-    f.create_group("/validity");
-    f.write_attr("/validity", "k_exceptional", v.k_exceptional);
-    f.write_attr("/validity", "k_exceptional_numerical", v.k_exceptional_numerical);
-    f.write_attr("/validity", "P", v.P);
-    f.write_attr("/validity", "max_eps_a", v.max_eps_a);
-    f.write_attr("/validity", "max_eps_a_exact_L0", v.max_eps_a_exact_L0);
-    f.write_attr("/validity", "max_continuity_residual_paper", v.max_continuity_paper);
-    f.write_2d("/validity/eps_a", v.eps_a_paper, side, side);
-    f.write_2d("/validity/growing", v.growing, side, side);
-    f.write_2d("/validity/growing_L0L1", v.growing_L0L1, side, side);
-    f.write_2d("/validity/merge12", v.merge12, side, side);
-    f.write_2d("/validity/merge12_L0L1", v.merge12_L0L1, side, side);
+    write_closure(f, spec, out.mu_c, c);
+    write_coefficients_and_relaxation(f, c, line, dk, n);
+    write_paper_spectra(f, paper, side);
+    write_issue12_maps(f, maps, t, c, noise, solver, side);
   });
   return out;
 }
