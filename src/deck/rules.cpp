@@ -1,6 +1,8 @@
 // The rules between keys of [system], [contact], [shear], [run], [output] and [spectrum], and
 // the checks of the derived tables ([theory]: rules_theory.cpp). Each failure names the key to
 // blame, its value and what is allowed, like the range checks of the key tables.
+#include "core/constants.hpp"
+#include "spectrum/grid.hpp"
 #include "deck/rules.hpp"
 
 #include <fmt/format.h>
@@ -18,7 +20,6 @@ namespace sheardem::deck {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Derived step counts above this are surely a unit mistake, and stay exact in a double.
 constexpr double kMaxDerivedSteps = 1e13;
 
@@ -122,7 +123,7 @@ void spectrum_rules(const Section& s, Params& p) {
   if (q.grid % 2 != 0) s.fail("grid", "must be even", "an even integer in [4, 4096]");
   if (s.has("k_max")) {
     const double k_max = s.real("k_max", 0, above(0));
-    const double n = 2.0 * std::ceil(k_max * p.system.box_length / (2.0 * kPi) * (1 - kDerivedTolerance));
+    const double n = spectrum::grid_for_k_max(k_max, p.system.box_length);
     if (!(n <= 4096)) s.fail("k_max", fmt::format("needs a grid of {} > 4096 points per axis", n), "k_max <= 2048 (2 pi / L)");
     q.grid = std::max<std::int64_t>(4, static_cast<std::int64_t>(n));
   }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/constants.hpp"
+
 namespace sheardem {
 
 struct Diameters {
@@ -19,7 +21,6 @@ inline Diameters bidisperse_diameters(double diameter_ratio) {
 
 // L = sqrt(sum(pi d_i^2 / 4) / phi) for N/2 disks of each diameter.
 inline double square_box_length(std::int64_t n_particles, const Diameters& d, double phi) {
-  constexpr double kPi = 3.14159265358979323846;
   const double half = static_cast<double>(n_particles / 2);
   const double disk_area = half * kPi / 4.0 * (d.small * d.small + d.large * d.large);
   return std::sqrt(disk_area / phi);

@@ -6,18 +6,16 @@
 #include <cmath>
 #include <utility>
 
-namespace sheardem {
+#include "core/constants.hpp"
 
-namespace spring_dashpot {
-inline constexpr double kPi = 3.14159265358979323846;
-}  // namespace spring_dashpot
+namespace sheardem {
 
 // Linear spring-dashpot between two disks of mass m = 1 (reduced mass 1/2): the damped
 // oscillator gives e_n = exp(-pi / sqrt(2 k_n / eta_n^2 - 1)), and t_m = eta_n / k_n. With
 // a = (pi / ln e_n)^2 + 1 = 2 k_n / eta_n^2: k_n = 2 / (a t_m^2), eta_n = k_n t_m.
 // Returns {k_n, eta_n}.
 inline std::pair<double, double> stiffness_from_restitution(double e_n, double t_m) {
-  const double q = spring_dashpot::kPi / std::log(e_n);
+  const double q = kPi / std::log(e_n);
   const double a = q * q + 1.0;
   const double k_n = 2.0 / (a * t_m * t_m);
   return {k_n, k_n * t_m};
@@ -30,7 +28,7 @@ inline double damping_ratio(double k_n, double eta_n) { return 2.0 * k_n / (eta_
 inline double restitution_from_stiffness(double k_n, double eta_n) {
   const double ratio = damping_ratio(k_n, eta_n);
   if (!(ratio > 1.0)) return 0.0;
-  return std::exp(-spring_dashpot::kPi / std::sqrt(ratio - 1.0));
+  return std::exp(-kPi / std::sqrt(ratio - 1.0));
 }
 
 // Largest stable velocity-Verlet step for the stiffest mode. Per contact: omega_n^2 = k_n / m_eff
