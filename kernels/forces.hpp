@@ -293,6 +293,8 @@ void newton_vector_pair_forces(const System<ExecSpace>& sys, const NeighborList<
   double* odn_ = list.slot_dn.data();
   double* odt_ = list.slot_dt.data();
   double* ods_ = list.slot_ds.data();
+  double* osx_ = list.slot_sx.data();
+  double* osy_ = list.slot_sy.data();
   const Box b_ = box;
   const ContactLaw cl_ = law;
   const double dt_ = opt.dt, dgamma_ = opt.dgamma;
@@ -309,6 +311,7 @@ void newton_vector_pair_forces(const System<ExecSpace>& sys, const NeighborList<
         double *__restrict lsx = lsx_, *__restrict lsy = lsy_;
         double *__restrict ofx = ofx_, *__restrict ofy = ofy_, *__restrict oti = oti_, *__restrict otj = otj_;
         double *__restrict owork = owork_, *__restrict odn = odn_, *__restrict odt = odt_, *__restrict ods = ods_;
+        double *__restrict osx = osx_, *__restrict osy = osy_;
         const Box b = b_;
         const ContactLaw cl = cl_;
         const double dt = dt_, dgamma = dgamma_;
@@ -328,8 +331,8 @@ void newton_vector_pair_forces(const System<ExecSpace>& sys, const NeighborList<
           in.wi = w[i];
           in.wj = w[j];
           const ContactOutput c = cl.evaluate(in, dt);
-          lsx[q] = c.sx;
-          lsy[q] = c.sy;
+          osx[t] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
+          osy[t] = c.sy;
           ofx[t] = c.fx;
           ofy[t] = c.fy;
           oti[t] = c.ti;
@@ -346,7 +349,9 @@ void newton_vector_pair_forces(const System<ExecSpace>& sys, const NeighborList<
           const int i = order(p);
           double f_x = 0.0, f_y = 0.0, t = 0.0, work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
           for (int u = begin(p); u < begin(p + 1); ++u) {
-            const int j = sj[u];
+            const int j = sj[u], q = sq[u];
+            lsx[q] = osx[u];
+            lsy[q] = osy[u];
             if constexpr (Cumulative) dtan += odt[u];
             f_x += ofx[u];
             f_y += ofy[u];

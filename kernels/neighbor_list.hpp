@@ -41,6 +41,7 @@ struct NeighborList {
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
   // that kernel's scratch, one value per owner slot: force and torques of the pair, its tallies
   Kokkos::View<double*, memory_space> slot_fx, slot_fy, slot_ti, slot_tj, slot_work, slot_dn, slot_dt, slot_ds;
+  Kokkos::View<double*, memory_space> slot_sx, slot_sy;  // the new spring, stored back in order
 
   void allocate(int n) {
     count = Kokkos::View<int*, memory_space>("sheardem::Neighbor::count", n);
@@ -76,12 +77,13 @@ struct NeighborList {
     make_stripes(cells);
   }
 
-  // Cut the nc cell rows into an even number of stripes of >= 2 rows (stripe s: rows
+  // Cut the nc cell rows into an even number of stripes (a multiple of 4 from 8 rows) of >= 2 rows (stripe s: rows
   // [s nc / S, (s+1) nc / S)); the cells are row-major and sorted within, so a stripe is one
   // range of cells.particles. Fewer than 4 rows: no stripes.
   void make_stripes(const CellList<ExecSpace>& cells) {
     const int nc = cells.nc;
-    stripes = 2 * (nc / 4);
+    // an even number per colour where the rows allow it: two threads share a colour evenly
+    stripes = nc >= 8 ? 4 * (nc / 8) : 2 * (nc / 4);
     if (stripes < 2) {
       stripes = 0;
       return;
@@ -131,6 +133,8 @@ struct NeighborList {
       slot_dn = make_d("sheardem::Neighbor::slot_dn");
       slot_dt = make_d("sheardem::Neighbor::slot_dt");
       slot_ds = make_d("sheardem::Neighbor::slot_ds");
+      slot_sx = make_d("sheardem::Neighbor::slot_sx");
+      slot_sy = make_d("sheardem::Neighbor::slot_sy");
     }
     auto si = slot_i;
     auto sj = slot_j;

@@ -95,9 +95,12 @@ Golden golden_run(ForceKernel kernel) {
 // vectorizes: the same formulas, but g++ contracts a * b + c into fused multiply-adds in other
 // places of the new code, which moves the last bits (the digests recorded on main at aecd696,
 // before, were 0xcea7a77c667d373f / 0x6fc0af1df2a02ff4 for gather; the refactors of #13 and the
-// newton kernel left them unchanged until then). The newton kernel has its own summation order.
+// newton kernel left them unchanged until then). The newton kernel has its own summation order
+// (and its stripes: recorded again when they became a multiple of 4). Contraction is the
+// compiler's: a change of the vector loop's code can move the last bits of its tallies (seen
+// once: the spring store moved from the loop to the sums changed the budget digest only).
 constexpr std::uint64_t kGatherState = 0x4ac6343a0f95bbc1ull, kGatherBudgetSerial = 0xe87c40ade7fd3052ull;
-constexpr std::uint64_t kNewtonState = 0xae808b8ea65534c8ull, kNewtonBudgetSerial = 0xc4ee5348eef7f8ddull;
+constexpr std::uint64_t kNewtonState = 0x898bc7f100faf651ull, kNewtonBudgetSerial = 0x8c58ea3d47bcd8a4ull;
 
 TEST(Golden, GatherKernelTrajectoryUnchanged) {
   const Golden got = golden_run(ForceKernel::gather);
