@@ -395,13 +395,17 @@ void clear_forces(const System<ExecSpace>& sys) {
 template <class ExecSpace, bool Cumulative, bool Instant>
 void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
                        const ContactLaw& law, const ForceOptions& opt, ForceKernel kernel) {
-  if (kernel == ForceKernel::newton && list.stripes >= 2) {
-    clear_forces(sys);
-    for (int colour = 0; colour < 2; ++colour) {
-      if constexpr (!Instant) newton_vector_pair_forces<ExecSpace, Cumulative>(sys, list, box, law, opt, colour);
-      else newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour);
+  // newton is a host shape (a work item per stripe, a host SIMD loop); elsewhere gather
+  constexpr bool host = std::is_same<typename ExecSpace::memory_space, Kokkos::HostSpace>::value;
+  if constexpr (host) {
+    if (kernel == ForceKernel::newton && list.stripes >= 2) {
+      clear_forces(sys);
+      for (int colour = 0; colour < 2; ++colour) {
+        if constexpr (!Instant) newton_vector_pair_forces<ExecSpace, Cumulative>(sys, list, box, law, opt, colour);
+        else newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour);
+      }
+      return;
     }
-    return;
   }
   compute_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt);
   gather_pair_forces(sys, list);

@@ -12,6 +12,7 @@ namespace sheardem {
 struct IntegratorOptions {
   double dt = 0.0;
   double rate = 0.0;
+  double dgamma = 0.0;  // rate * dt, resolved once (stages/simulation.hpp, RunSettings)
   bool sllod = false;
   bool rotation = true;
 };
@@ -76,7 +77,7 @@ double kick_drift(const System<ExecSpace>& sys, const Box& box_after, const Inte
   auto drx = sys.drx;
   auto dry = sys.dry;
   const HalfKick k(opt, sys.mass);
-  const double dt = opt.dt, dgamma = opt.rate * opt.dt;
+  const double dt = opt.dt, dgamma = opt.dgamma;
   const Box b = box_after;
   double max_dr2 = 0.0;
   Kokkos::parallel_reduce(

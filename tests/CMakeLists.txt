@@ -4,7 +4,9 @@
 #   physics/*.cpp  physics tests (short runs), compiled once per backend        label: physics
 #   slow/*.cpp     long physics runs, once per backend, not run by CI           label: slow
 # A per-backend test sees `using TEST_EXECSPACE = Kokkos::<Backend>;` and the macro
-# SHEARDEM_TEST_BACKEND ("Serial", "OpenMP", ...). OpenMP tests run with SHEARDEM_TEST_THREADS.
+# SHEARDEM_TEST_BACKEND ("Serial", "OpenMP", "Cuda"). OpenMP tests run with SHEARDEM_TEST_THREADS.
+# The cuda preset (SHEARDEM_BACKENDS=Cuda) builds and registers them for the Cuda backend
+# (scripts/gpu-check).
 add_library(sheardem_gtest_main STATIC support/gtest_main.cpp)
 target_link_libraries(sheardem_gtest_main PUBLIC GTest::gtest Kokkos::kokkos)
 target_include_directories(sheardem_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -16,6 +18,8 @@ foreach(_b IN LISTS SHEARDEM_BACKENDS)
     message(STATUS "sheardem tests: Kokkos has no Serial backend, skipping it")
   elseif(_B STREQUAL "OPENMP" AND NOT Kokkos_DEVICES MATCHES "OPENMP")
     message(STATUS "sheardem tests: Kokkos has no OpenMP backend, skipping it")
+  elseif(_B STREQUAL "CUDA" AND NOT Kokkos_DEVICES MATCHES "CUDA")
+    message(STATUS "sheardem tests: Kokkos has no Cuda backend, skipping it")
   else()
     list(APPEND _enabled_backends ${_b})
   endif()

@@ -57,7 +57,7 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
     for (std::int64_t s = 0; s < steps; ++s) {
       const bool row = (sim.step_count() + 1) % every == 0;
       sim.step(row);
-      if (row) sim.totals();
+      if (row) sim.record();
     }
   };
   advance(opt.warm);
@@ -80,7 +80,7 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
     for (std::size_t i = 0; i < cnt.extent(0); ++i) slots += cnt(i);
     r.neighbors_per_particle = slots / double(r.n);
     sim.step(true);
-    const Totals t = sim.totals();
+    const Totals t = sim.record();
     r.contacts_per_particle = 2.0 * t.contacts / double(r.n);
   }
   r.bytes_per_particle = device_bytes(sim) / double(r.n);

@@ -142,7 +142,7 @@ class Runner {
   }
 
   void record_row() {
-    const Totals t = sim_.totals();
+    const Totals t = sim_.record();
     const auto& e = sim_.energy();
     const RowContext c{double(sim_.step_count()), sim_.time(), sim_.strain(), sim_.box().offset,
                        p_.system.box_length * p_.system.box_length, double(p_.system.n_particles),
@@ -160,7 +160,7 @@ class Runner {
   }
 
   void write_checkpoint() {
-    sim_.totals();  // flush the per-particle tallies into the budget (a restart starts from zero)
+    sim_.record();  // flush the per-particle tallies into the budget (a restart starts from zero)
     io::Checkpoint c = make_checkpoint(sim_, deck_);
     c.spectrum = spectrum_.state();  // this step's sample included (the loop samples before)
     io::write_checkpoint(dir_ + "/checkpoint.h5", c);

@@ -23,6 +23,28 @@ struct SimulationError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The run's settings, resolved once from the deck; the step, the kernels' options, the list and
+// the clock read them here (no second derivation of dgamma, the cutoff or the strain).
+struct RunSettings {
+  double dt = 0, rate = 0, dgamma = 0, skin = 0, cutoff = 0;
+  bool sllod = false, rotation = true, energy_budget = true;
+
+  static RunSettings from(const Params& p) {
+    RunSettings r;
+    r.dt = p.run.dt;
+    r.rate = p.shear.rate;
+    r.dgamma = p.shear.rate * p.run.dt;  // strain per step
+    r.skin = p.run.skin;
+    r.cutoff = p.system.d_large + p.run.skin;  // the list's widest pair distance
+    r.sllod = p.shear.sllod;
+    r.rotation = p.contact.rotation;
+    r.energy_budget = p.output.energy_budget;
+    return r;
+  }
+  double strain_at(std::int64_t step) const { return double(step) * dgamma; }  // no accumulated rounding
+  IntegratorOptions integrator() const { return IntegratorOptions{dt, rate, dgamma, sllod, rotation}; }
+};
+
 // Host-side running sums of the energy budget since strain 0.
 struct EnergyBudget {
   double work = 0, diss_normal = 0, diss_tangential = 0, diss_sliding = 0;
@@ -35,15 +57,14 @@ class Simulation {
   using exec_space = ExecSpace;
   using host_system = System<Kokkos::DefaultHostExecutionSpace>;
 
-  explicit Simulation(const Params& p) : p_(p) {
+  explicit Simulation(const Params& p) : p_(p), run_(RunSettings::from(p)) {
     box_.L = p.system.box_length;
-    box_.rate = p.shear.rate;
+    box_.rate = run_.rate;
     law_ = ContactLaw{p.contact.k_n, p.contact.eta_n, p.contact.k_t, p.contact.eta_t, p.contact.mu};
-    iopt_ = IntegratorOptions{p.run.dt, p.shear.rate, p.shear.sllod, p.contact.rotation};
-    list_.skin = p.run.skin;
-    list_.shares = kernel_ == ForceKernel::gather;
-    cutoff_ = p.system.d_large + p.run.skin;
-    cells_.setup(box_.L, cutoff_);
+    iopt_ = run_.integrator();
+    list_.skin = run_.skin;
+    list_.shares = uses_shares(kernel_);
+    cells_.setup(box_.L, run_.cutoff);
   }
 
   // Random positions (seeded, host generator), then relaxation of the overlaps.
@@ -74,7 +95,8 @@ class Simulation {
   void begin_shear() {
     if (!list_valid_) rebuild();
     compute_forces(sys_, list_, box_, law_, ForceOptions::state(), kernel_);
-    const Totals t = reduce_totals(sys_, true);
+    const Totals t = reduce_totals(sys_);
+    clear_cumulative(sys_);
     energy_ = EnergyBudget{};
     energy_.kinetic0 = kinetic_energy(t);
     energy_.elastic0 = t.elastic_n + t.elastic_t;
@@ -82,24 +104,24 @@ class Simulation {
 
   // One time step: velocity Verlet for the peculiar velocities with the affine shift.
   void step(bool tally_instant = false) {
-    const double dgamma = p_.shear.rate * p_.run.dt;
+    const double dgamma = run_.dgamma;
     Lap<ExecSpace> lap(profile_);                       // (bench only: stage times)
     box_.advance(dgamma);                               // Lees-Edwards offset at t + dt
     const double max_dr2 = kick_drift(sys_, box_, iopt_);  // c(t + dt/2), r(t + dt); the one value read back
     if (!(max_dr2 < 1e299)) fail("a position or velocity is not finite");
     lap(&StageTimes::integrate);
     dgamma_since_rebuild_ += dgamma;
-    if (force_rebuild_ || 2.0 * std::sqrt(max_dr2) + dgamma_since_rebuild_ * cutoff_ > p_.run.skin) {
+    if (force_rebuild_ || 2.0 * std::sqrt(max_dr2) + dgamma_since_rebuild_ * run_.cutoff > run_.skin) {
       rebuild();                                        // (charges its own stages)
       lap.reset();
     }
     compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies
-                   ForceOptions::step(p_.run.dt, dgamma, p_.output.energy_budget, tally_instant), kernel_);
+                   ForceOptions::step(run_.dt, dgamma, run_.energy_budget, tally_instant), kernel_);
     lap(&StageTimes::forces);
     kick(sys_, iopt_);                                  // c(t + dt)
     lap(&StageTimes::integrate);
     ++step_;
-    strain_ = double(step_) * dgamma;                   // no accumulated rounding
+    strain_ = run_.strain_at(step_);
   }
 
   // Rebuild the neighbour list (history saved and restored by partner id), reordering the
@@ -135,21 +157,30 @@ class Simulation {
   // asks for the other); a built list is rebuilt at once (springs kept) for its slots.
   void use_force_kernel(ForceKernel k) {
     kernel_ = k;
-    list_.shares = k == ForceKernel::gather;
+    list_.shares = uses_shares(k);
     if (list_valid_) rebuild();
   }
   ForceKernel force_kernel() const { return kernel_; }
+  // the gather shape needs the share slots; a device backend always runs gather (forces.hpp)
+  static bool uses_shares(ForceKernel k) {
+    return k == ForceKernel::gather || default_force_kernel<ExecSpace>() == ForceKernel::gather;
+  }
 
   // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
   void set_profile(StageTimes* t) { profile_ = t; }
 
-  // Sums over the system; flush moves the per-particle cumulative tallies into the budget.
-  Totals totals() {
-    const Totals t = reduce_totals(sys_, true);
+  // Sums over the system, nothing changed (pure).
+  Totals measure() const { return reduce_totals(sys_); }
+
+  // The sums, with the per-particle cumulative tallies moved into the energy budget (added to it
+  // and zeroed): what an output row does.
+  Totals record() {
+    const Totals t = reduce_totals(sys_);
     energy_.work += t.work;
     energy_.diss_normal += t.diss_n;
     energy_.diss_tangential += t.diss_t;
     energy_.diss_sliding += t.diss_s;
+    clear_cumulative(sys_);
     return t;
   }
 
@@ -165,7 +196,8 @@ class Simulation {
   const ContactLaw& law() const { return law_; }
   std::int64_t step_count() const { return step_; }
   double strain() const { return strain_; }
-  double time() const { return double(step_) * p_.run.dt; }
+  double time() const { return double(step_) * run_.dt; }
+  const RunSettings& settings() const { return run_; }
   std::int64_t rebuilds() const { return rebuilds_; }
   std::int64_t relax_steps_done() const { return relax_steps_done_; }
   const EnergyBudget& energy() const { return energy_; }
@@ -176,7 +208,7 @@ class Simulation {
   void set_clock(std::int64_t step, std::int64_t rebuilds) {
     step_ = step;
     rebuilds_ = rebuilds;
-    strain_ = double(step_) * p_.shear.rate * p_.run.dt;
+    strain_ = run_.strain_at(step_);
   }
   void mark_history_loaded() {
     history_loaded_ = true;
@@ -198,7 +230,7 @@ class Simulation {
       if (it % 100 == 0 && max_overlap(sys_, list_, box_) < p_.system.relax_overlap) break;
       const double max_dr2 = descend(sys_, box_, alpha, cap);
       if (!(max_dr2 < 1e299)) fail("relaxation produced a non-finite position");
-      if (2.0 * std::sqrt(max_dr2) > p_.run.skin) rebuild();
+      if (2.0 * std::sqrt(max_dr2) > run_.skin) rebuild();
     }
     rebuild();
     return it;
@@ -211,6 +243,7 @@ class Simulation {
   }
 
   Params p_;
+  RunSettings run_;
   System<ExecSpace> sys_;
   Box box_;
   CellList<ExecSpace> cells_;
@@ -220,7 +253,6 @@ class Simulation {
   IntegratorOptions iopt_;
   EnergyBudget energy_;
   Rng rng_{1};  // the run's generator (initial state today); checkpointed
-  double cutoff_ = 0.0;
   double dgamma_since_rebuild_ = 0.0;
   double strain_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0, relax_steps_done_ = 0;

@@ -65,7 +65,7 @@ ById forces_by_id(Simulation<Exec>& sim) {
   const auto fx = test::host_vector(sim.system().fx), fy = test::host_vector(sim.system().fy);
   const auto tq = test::host_vector(sim.system().torque);
   for (int i = 0; i < sim.system().n; ++i) out.f[id(i)] = {fx[i], fy[i], tq[i]};
-  out.spring_energy = reduce_totals(sim.system(), false).elastic_t;
+  out.spring_energy = reduce_totals(sim.system()).elastic_t;
   return out;
 }
 

@@ -85,7 +85,7 @@ Golden golden_run(ForceKernel kernel) {
   sim.initialize();
   for (int s = 1; s <= 1500; ++s) {
     sim.step(s % 100 == 0);
-    if (s % 100 == 0) (void)sim.totals();  // the budget is flushed as a run's output steps do
+    if (s % 100 == 0) (void)sim.record();  // the budget is flushed as a run's output steps do
   }
   EXPECT_GT(sim.rebuilds(), 3);  // rebuilds, reorderings and history restores are on the way
   return {digest(sim), budget_digest(sim)};

@@ -44,7 +44,7 @@ TEST_P(HardCase, CompletesOrStopsClearly) {
   }
   EXPECT_TRUE(c.must_complete) << "ran " << c.steps << " steps where it must stop";
   expect_sane(sim);
-  const Totals t = sim.totals();
+  const Totals t = sim.record();
   EXPECT_TRUE(std::isfinite(t.pxx + t.pyy + t.mcxx));
 }
 

@@ -51,7 +51,7 @@ TEST(Shear, EnergyBudgetCloses) {
   Simulation<Exec> sim(p);
   sim.initialize();
   for (int s = 0; s < 4000; ++s) sim.step(s == 3999);  // strain 0.2
-  const Totals t = sim.totals();
+  const Totals t = sim.record();
   const auto& e = sim.energy();
   const double kinetic = Simulation<Exec>::kinetic_energy(t), elastic = t.elastic_n + t.elastic_t;
   const double residual = e.work - (kinetic - e.kinetic0) - (elastic - e.elastic0) - e.diss_normal - e.diss_tangential;

@@ -34,7 +34,7 @@ HostParticles host_particles(Simulation<Exec>& sim) {
   return host_copy(sim.system());
 }
 
-// Run `steps` steps, averaging `totals()` every `every` steps over the last `average` steps.
+// Run `steps` steps, averaging `record()` every `every` steps over the last `average` steps.
 struct Averages {
   double spin = 0, shear_stress = 0, pressure = 0, temperature = 0;
   int samples = 0;
@@ -48,7 +48,7 @@ Averages run_and_average(Simulation<Exec>& sim, int steps, int average, int ever
     const bool sample = s > steps - average && s % every == 0;
     sim.step(sample);
     if (!sample) continue;
-    const Totals t = sim.totals();
+    const Totals t = sim.record();
     a.spin += t.spin / n;
     a.shear_stress += -(t.mcxy + 0.5 * (t.pxy + t.pyx)) / area;
     a.pressure += 0.5 * (t.mcxx + t.mcyy + t.pxx + t.pyy) / area;
