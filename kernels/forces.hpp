@@ -98,17 +98,22 @@ struct OwnerTallies {
 template <class ExecSpace>
 struct PairContext {
   using system_type = System<ExecSpace>;
+  using memory_space = typename ExecSpace::memory_space;
   typename system_type::template view<double*> x, y, vx, vy, w, d;
-  Kokkos::View<int**, typename ExecSpace::memory_space> nb;
-  Kokkos::View<double**, typename ExecSpace::memory_space> lsx, lsy;
+  typename system_type::template view<double*> fx, fy, tq;     // the outputs
+  typename system_type::template view<double**> cum, ins;      // the owners' tallies
+  Kokkos::View<int*, memory_space> count, first_owned;
+  Kokkos::View<int**, memory_space> nb;
+  Kokkos::View<double**, memory_space> lsx, lsy;
   Box box;
   ContactLaw law;
-  double dt;
+  double dt, dgamma;
 
   PairContext(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& b, const ContactLaw& l,
-              double dt_)
-      : x(sys.x), y(sys.y), vx(sys.vx), vy(sys.vy), w(sys.omega), d(sys.diameter), nb(list.neighbors),
-        lsx(list.spring_x), lsy(list.spring_y), box(b), law(l), dt(dt_) {}
+              const ForceOptions& opt)
+      : x(sys.x), y(sys.y), vx(sys.vx), vy(sys.vy), w(sys.omega), d(sys.diameter), fx(sys.fx), fy(sys.fy),
+        tq(sys.torque), cum(sys.cumulative), ins(sys.instant), count(list.count), first_owned(list.first_owned),
+        nb(list.neighbors), lsx(list.spring_x), lsy(list.spring_y), box(b), law(l), dt(opt.dt), dgamma(opt.dgamma) {}
 
   // The owner i's data, read once per row.
   struct Owner {
@@ -145,18 +150,10 @@ struct PairContext {
 template <class ExecSpace, bool Cumulative, bool Instant>
 void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
                          const ContactLaw& law, const ForceOptions& opt) {
-  const PairContext<ExecSpace> ctx(sys, list, box, law, opt.dt);
-  auto fx = sys.fx;
-  auto fy = sys.fy;
-  auto tq = sys.torque;
-  auto cum = sys.cumulative;
-  auto ins = sys.instant;
-  auto ncount = list.count;
-  auto first_owned = list.first_owned;
+  const PairContext<ExecSpace> ctx(sys, list, box, law, opt);
   auto pfx = list.pair_fx;
   auto pfy = list.pair_fy;
   auto ptj = list.pair_tj;
-  const double dgamma = opt.dgamma;
   Kokkos::parallel_for(
       "sheardem::Force::pairs", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
         double f_x = 0.0, f_y = 0.0, t = 0.0;
@@ -164,7 +161,7 @@ void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSp
         const auto o = ctx.owner(i);
         ContactInput in;
         ContactOutput c;
-        for (int k = first_owned(i); k < ncount(i); ++k) {
+        for (int k = ctx.first_owned(i); k < ctx.count(i); ++k) {
           if (!ctx.evaluate(i, k, ctx.nb(i, k), o, in, c)) {
             pfx(i, k) = 0.0;
             pfy(i, k) = 0.0;
@@ -174,16 +171,16 @@ void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSp
           pfx(i, k) = c.fx;  // zero when not touching
           pfy(i, k) = c.fy;
           ptj(i, k) = c.tj;
-          tally.add(in, c, ctx.law, dgamma);
+          tally.add(in, c, ctx.law, ctx.dgamma);
           if (!c.touching) continue;
           f_x += c.fx;
           f_y += c.fy;
           t += c.ti;
         }
-        fx(i) = f_x;
-        fy(i) = f_y;
-        tq(i) = t;
-        tally.write(i, cum, ins);
+        ctx.fx(i) = f_x;
+        ctx.fy(i) = f_y;
+        ctx.tq(i) = t;
+        tally.write(i, ctx.cum, ctx.ins);
       });
 }
 
@@ -218,17 +215,9 @@ void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
 template <class ExecSpace, bool Cumulative, bool Instant>
 void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
                         const ContactLaw& law, const ForceOptions& opt, int colour) {
-  const PairContext<ExecSpace> ctx(sys, list, box, law, opt.dt);
-  auto fx = sys.fx;
-  auto fy = sys.fy;
-  auto tq = sys.torque;
-  auto cum = sys.cumulative;
-  auto ins = sys.instant;
-  auto ncount = list.count;
-  auto first_owned = list.first_owned;
+  const PairContext<ExecSpace> ctx(sys, list, box, law, opt);
   auto order = list.stripe_order;
   auto offset = list.stripe_offset;
-  const double dgamma = opt.dgamma;
   Kokkos::parallel_for(
       "sheardem::Force::newton", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
       KOKKOS_LAMBDA(const int half_stripe) {
@@ -240,22 +229,22 @@ void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
           const auto o = ctx.owner(i);
           ContactInput in;
           ContactOutput c;
-          for (int k = first_owned(i); k < ncount(i); ++k) {
+          for (int k = ctx.first_owned(i); k < ctx.count(i); ++k) {
             const int j = ctx.nb(i, k);
             if (!ctx.evaluate(i, k, j, o, in, c)) continue;
-            tally.add(in, c, ctx.law, dgamma);
+            tally.add(in, c, ctx.law, ctx.dgamma);
             if (!c.touching) continue;
             f_x += c.fx;
             f_y += c.fy;
             t += c.ti;
-            fx(j) -= c.fx;
-            fy(j) -= c.fy;
-            tq(j) += c.tj;
+            ctx.fx(j) -= c.fx;
+            ctx.fy(j) -= c.fy;
+            ctx.tq(j) += c.tj;
           }
-          fx(i) += f_x;
-          fy(i) += f_y;
-          tq(i) += t;
-          tally.write(i, cum, ins);
+          ctx.fx(i) += f_x;
+          ctx.fy(i) += f_y;
+          ctx.tq(i) += t;
+          tally.write(i, ctx.cum, ctx.ins);
         }
       });
 }

@@ -17,46 +17,43 @@ struct IntegratorOptions {
   bool rotation = true;
 };
 
-// Half a kick of one particle: c += dt/2 (F/m - SLLOD rate c_y e_x), w += dt/2 T/I; the SLLOD term's
-// part of the shear work (-rate m c_x c_y dt/2) is added to `work`.
+// Half a kick of particle i, in place: c += dt/2 (F/m - SLLOD rate c_y e_x), w += dt/2 T/I; the
+// SLLOD term's part of the shear work (-rate m c_x c_y dt/2) goes to its cumulative tally.
+// Returns the new c (the drift of kick_drift moves with it).
+template <class ExecSpace>
 struct HalfKick {
+  typename System<ExecSpace>::template view<double*> vx, vy, w, fx, fy, tq, d;
+  typename System<ExecSpace>::template view<double**> cum;
   double h, inv_m, m, shear;
   bool rot;
-  HalfKick(const IntegratorOptions& opt, double mass)
-      : h(0.5 * opt.dt), inv_m(1.0 / mass), m(mass), shear(opt.sllod ? opt.rate : 0.0), rot(opt.rotation) {}
+  HalfKick(const System<ExecSpace>& sys, const IntegratorOptions& opt)
+      : vx(sys.vx), vy(sys.vy), w(sys.omega), fx(sys.fx), fy(sys.fy), tq(sys.torque), d(sys.diameter),
+        cum(sys.cumulative), h(0.5 * opt.dt), inv_m(1.0 / sys.mass), m(sys.mass), shear(opt.sllod ? opt.rate : 0.0),
+        rot(opt.rotation) {}
 
-  KOKKOS_INLINE_FUNCTION void operator()(double& cx, double& cy, double& w, double fx, double fy, double tq, double d,
-                                         double& work) const {
-    if (shear != 0.0) work -= m * cx * cy * shear * h;
+  KOKKOS_INLINE_FUNCTION void operator()(int i, double& cx, double& cy) const {
+    cx = vx(i);
+    cy = vy(i);
+    if (shear != 0.0) cum(i, tally::shear_work) += 0.0 - m * cx * cy * shear * h;
     const double cy0 = cy;
-    cx += h * (fx * inv_m - shear * cy0);
-    cy += h * fy * inv_m;
+    cx += h * (fx(i) * inv_m - shear * cy0);
+    cy += h * fy(i) * inv_m;
+    vx(i) = cx;
+    vy(i) = cy;
     if (rot) {
-      const double inertia = m * d * d / 8.0;
-      w += h * tq / inertia;
+      const double inertia = m * d(i) * d(i) / 8.0;
+      w(i) += h * tq(i) / inertia;
     }
   }
 };
 
 template <class ExecSpace>
 void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt) {
-  auto vx = sys.vx;
-  auto vy = sys.vy;
-  auto w = sys.omega;
-  auto fx = sys.fx;
-  auto fy = sys.fy;
-  auto tq = sys.torque;
-  auto d = sys.diameter;
-  auto cum = sys.cumulative;
-  const HalfKick k(opt, sys.mass);
+  const HalfKick<ExecSpace> k(sys, opt);
   Kokkos::parallel_for(
       "sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
-        double cx = vx(i), cy = vy(i), wi = w(i), work = 0.0;
-        k(cx, cy, wi, fx(i), fy(i), tq(i), d(i), work);
-        if (k.shear != 0.0) cum(i, tally::shear_work) += work;
-        vx(i) = cx;
-        vy(i) = cy;
-        w(i) = wi;
+        double cx, cy;
+        k(i, cx, cy);
       });
 }
 
@@ -66,29 +63,17 @@ template <class ExecSpace>
 double kick_drift(const System<ExecSpace>& sys, const Box& box_after, const IntegratorOptions& opt) {
   auto x = sys.x;
   auto y = sys.y;
-  auto vx = sys.vx;
-  auto vy = sys.vy;
-  auto w = sys.omega;
-  auto fx = sys.fx;
-  auto fy = sys.fy;
-  auto tq = sys.torque;
-  auto d = sys.diameter;
-  auto cum = sys.cumulative;
   auto drx = sys.drx;
   auto dry = sys.dry;
-  const HalfKick k(opt, sys.mass);
+  const HalfKick<ExecSpace> k(sys, opt);
   const double dt = opt.dt, dgamma = opt.dgamma;
   const Box b = box_after;
   double max_dr2 = 0.0;
   Kokkos::parallel_reduce(
       "sheardem::Integrate::kick_drift", Kokkos::RangePolicy<ExecSpace>(0, sys.n),
       KOKKOS_LAMBDA(const int i, double& local_max) {
-        double cx = vx(i), cy = vy(i), wi = w(i), work = 0.0;
-        k(cx, cy, wi, fx(i), fy(i), tq(i), d(i), work);
-        if (k.shear != 0.0) cum(i, tally::shear_work) += work;
-        vx(i) = cx;
-        vy(i) = cy;
-        w(i) = wi;
+        double cx, cy;
+        k(i, cx, cy);
         const double ddx = cx * dt, ddy = cy * dt;
         double xi = x(i) + ddx + dgamma * y(i);  // affine shift with the height before the move
         double yi = y(i) + ddy;
