@@ -9,26 +9,20 @@
 
 namespace sheardem {
 
-inline const std::vector<std::string>& timeseries_columns() {
-  static const std::vector<std::string> names = {
-      "step", "time", "strain", "le_offset",
-      "pressure", "pressure_kinetic", "pressure_contact",
-      "shear_stress", "shear_stress_kinetic", "shear_stress_contact",
-      "pxx", "pxy", "pyx", "pyy", "friction",
-      "temperature", "temperature_rot", "mean_spin",
-      "coordination", "sliding_fraction",
-      "kinetic_energy", "elastic_energy",
-      "shear_work", "diss_normal", "diss_tangential", "diss_sliding", "energy_residual",
-      "rebuilds"};
-  return names;
-}
-
 struct RowContext {
   double step, time, strain, le_offset, area, n, rebuilds;
   double work, diss_n, diss_t, diss_s, kinetic0, elastic0;  // budget since the start of shear
 };
 
-inline std::vector<double> timeseries_row(const Totals& t, const RowContext& c) {
+// One column of a row: its name in timeseries.h5, its unit, its value.
+struct Column {
+  const char* name;
+  const char* unit;
+  double value;
+};
+
+// The one table of the time series: every column's name, unit and formula, in file order.
+inline std::vector<Column> timeseries_table(const Totals& t, const RowContext& c) {
   const double A = c.area;
   const double kxx = t.mcxx / A, kxy = t.mcxy / A, kyy = t.mcyy / A;
   const double cxx = t.pxx / A, cxy = t.pxy / A, cyx = t.pyx / A, cyy = t.pyy / A;
@@ -41,15 +35,54 @@ inline std::vector<double> timeseries_row(const Totals& t, const RowContext& c) 
   const double kinetic = 0.5 * (t.mcxx + t.mcyy + t.iww);
   const double elastic = t.elastic_n + t.elastic_t;
   const double residual = c.work - (kinetic - c.kinetic0) - (elastic - c.elastic0) - c.diss_n - c.diss_t;
-  return {c.step, c.time, c.strain, c.le_offset,
-          p, p_kin, p_con,
-          s, s_kin, s_con,
-          kxx + cxx, kxy + cxy, kxy + cyx, kyy + cyy, p != 0.0 ? s / p : 0.0,
-          0.5 * (t.mcxx + t.mcyy) / c.n, t_rot, mean_spin,
-          2.0 * t.contacts / c.n, t.contacts > 0 ? t.sliding / t.contacts : 0.0,
-          kinetic, elastic,
-          c.work, c.diss_n, c.diss_t, c.diss_s, residual,
-          c.rebuilds};
+  const char* stress = "m / t_m^2";
+  const char* energy = "m d_m^2 / t_m^2";
+  return {{"step", "1", c.step},
+          {"time", "t_m", c.time},
+          {"strain", "1", c.strain},
+          {"le_offset", "d_m", c.le_offset},
+          {"pressure", stress, p},
+          {"pressure_kinetic", stress, p_kin},
+          {"pressure_contact", stress, p_con},
+          {"shear_stress", stress, s},
+          {"shear_stress_kinetic", stress, s_kin},
+          {"shear_stress_contact", stress, s_con},
+          {"pxx", stress, kxx + cxx},
+          {"pxy", stress, kxy + cxy},
+          {"pyx", stress, kxy + cyx},
+          {"pyy", stress, kyy + cyy},
+          {"friction", "1", p != 0.0 ? s / p : 0.0},
+          {"temperature", "m d_m^2 / t_m^2", 0.5 * (t.mcxx + t.mcyy) / c.n},
+          {"temperature_rot", "m d_m^2 / t_m^2", t_rot},
+          {"mean_spin", "1 / t_m", mean_spin},
+          {"coordination", "1", 2.0 * t.contacts / c.n},
+          {"sliding_fraction", "1", t.contacts > 0 ? t.sliding / t.contacts : 0.0},
+          {"kinetic_energy", energy, kinetic},
+          {"elastic_energy", energy, elastic},
+          {"shear_work", energy, c.work},
+          {"diss_normal", energy, c.diss_n},
+          {"diss_tangential", energy, c.diss_t},
+          {"diss_sliding", energy, c.diss_s},
+          {"energy_residual", energy, residual},
+          {"rebuilds", "1", c.rebuilds}};
+}
+
+// The column names, from the table itself (evaluated once on an empty row).
+inline const std::vector<std::string>& timeseries_columns() {
+  static const std::vector<std::string> names = [] {
+    RowContext c{};
+    c.area = c.n = 1.0;
+    std::vector<std::string> out;
+    for (const Column& col : timeseries_table(Totals{}, c)) out.emplace_back(col.name);
+    return out;
+  }();
+  return names;
+}
+
+inline std::vector<double> timeseries_row(const Totals& t, const RowContext& c) {
+  std::vector<double> out;
+  for (const Column& col : timeseries_table(t, c)) out.push_back(col.value);
+  return out;
 }
 
 }  // namespace sheardem
