@@ -11,6 +11,8 @@
 //     stripe, place in the stripe) whatever the thread count. No shares, no second pass.
 // Both give every force in a fixed order, so a run is bitwise the same on every thread count;
 // the two shapes add the same terms in different orders (equal to rounding: test_golden).
+// (Over 400 lines because the two shapes share the law's call, the tallies and the context: one
+// file owns how a pair becomes forces.)
 #pragma once
 #include <type_traits>
 
@@ -250,121 +252,126 @@ void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
 }
 
 // newton, vectorized (host, no instant tallies): per stripe, (a) the law on every owner slot of
-// the stripe in one SIMD loop (no branch: separated pairs give zeros, kernels/../physics/
-// contact_law.hpp), values left in the slot scratch; (b) the same sums as newton_pair_forces, in
-// the same order. Adding a separated pair's zeros changes no bit, so (a)+(b) = newton_pair_forces.
+// the stripe in one SIMD loop (no branch: separated pairs give zeros, physics/contact_law.hpp),
+// values left in the slot scratch; (b) the same sums as newton_pair_forces, in the same order.
+// Adding a separated pair's zeros changes no bit, so (a)+(b) = newton_pair_forces.
+template <class ExecSpace, bool Cumulative>
+struct NewtonVectorStripes {
+  using sys_t = System<ExecSpace>;
+  typename sys_t::template view<double*> fx, fy, tq;
+  typename sys_t::template view<double**> cum;
+  Kokkos::View<int*, typename ExecSpace::memory_space> order, offset, begin;
+  const double *x, *y, *vx, *vy, *w, *d;            // the state
+  const int *si, *sj, *sq;                           // the flat owner slots
+  double *lsx, *lsy;                                 // the springs, in their rows
+  double *ofx, *ofy, *oti, *otj, *owork, *odn, *odt, *ods, *osx, *osy;  // the slot scratch
+  Box box;
+  ContactLaw law;
+  double dt, dgamma;
+  int colour;
+
+  NewtonVectorStripes(const sys_t& sys, const NeighborList<ExecSpace>& l, const Box& b, const ContactLaw& cl,
+                      const ForceOptions& opt, int c)
+      : fx(sys.fx), fy(sys.fy), tq(sys.torque), cum(sys.cumulative), order(l.stripe_order), offset(l.stripe_offset),
+        begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()), vy(sys.vy.data()),
+        w(sys.omega.data()), d(sys.diameter.data()), si(l.slot_i.data()), sj(l.slot_j.data()), sq(l.slot_q.data()),
+        lsx(l.spring_x.data()), lsy(l.spring_y.data()), ofx(l.slot_fx.data()), ofy(l.slot_fy.data()),
+        oti(l.slot_ti.data()), otj(l.slot_tj.data()), owork(l.slot_work.data()), odn(l.slot_dn.data()),
+        odt(l.slot_dt.data()), ods(l.slot_ds.data()), osx(l.slot_sx.data()), osy(l.slot_sy.data()), box(b), law(cl),
+        dt(opt.dt), dgamma(opt.dgamma), colour(c) {}
+
+  void operator()(const int half_stripe) const {
+    const int s = 2 * half_stripe + colour;
+    const int p0 = offset(s), p1 = offset(s + 1);
+    evaluate(begin(p0), begin(p1));
+    sum(p0, p1);
+  }
+
+  // (a) slots [t0, t1): the law, results to the scratch
+  void evaluate(const int t0, const int t1) const {
+    // locals, so that the loop's stores cannot be taken to change them
+    const double *__restrict x_ = x, *__restrict y_ = y, *__restrict vx_ = vx, *__restrict vy_ = vy;
+    const double *__restrict w_ = w, *__restrict d_ = d;
+    const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
+    const double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
+    double *__restrict ofx_ = ofx, *__restrict ofy_ = ofy, *__restrict oti_ = oti, *__restrict otj_ = otj;
+    double *__restrict owork_ = owork, *__restrict odn_ = odn, *__restrict odt_ = odt, *__restrict ods_ = ods;
+    double *__restrict osx_ = osx, *__restrict osy_ = osy;
+    const Box b = box;
+    const ContactLaw cl = law;
+    const double dt_ = dt, dgamma_ = dgamma;
+#pragma omp simd
+    for (int t = t0; t < t1; ++t) {
+      const int i = si_[t], j = sj_[t], q = sq_[t];
+      ContactInput in;
+      in.dx = x_[i] - x_[j];
+      in.dy = y_[i] - y_[j];
+      b.minimum_image(in.dx, in.dy);
+      in.ri = 0.5 * d_[i];
+      in.rj = 0.5 * d_[j];
+      in.sx = lsx_[q];
+      in.sy = lsy_[q];
+      in.dvx = (vx_[i] - vx_[j]) + b.rate * in.dy;
+      in.dvy = vy_[i] - vy_[j];
+      in.wi = w_[i];
+      in.wj = w_[j];
+      const ContactOutput c = cl.evaluate(in, dt_);
+      osx_[t] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
+      osy_[t] = c.sy;
+      ofx_[t] = c.fx;
+      ofy_[t] = c.fy;
+      oti_[t] = c.ti;
+      otj_[t] = c.tj;
+      if constexpr (Cumulative) {
+        const double work = dgamma_ * in.dy * c.fx;  // (zero when apart: c.fx = 0)
+        owork_[t] = work;
+        odn_[t] = c.diss_normal;
+        odt_[t] = c.diss_tangential;
+        ods_[t] = c.diss_sliding;
+      }
+    }
+  }
+
+  // (b) particles [p0, p1) of the stripe order: springs back to the rows, the sums
+  void sum(const int p0, const int p1) const {
+    for (int p = p0; p < p1; ++p) {
+      const int i = order(p);
+      double f_x = 0.0, f_y = 0.0, t = 0.0, work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
+      for (int u = begin(p); u < begin(p + 1); ++u) {
+        const int j = sj[u], q = sq[u];
+        lsx[q] = osx[u];
+        lsy[q] = osy[u];
+        if constexpr (Cumulative) dtan += odt[u];
+        f_x += ofx[u];
+        f_y += ofy[u];
+        t += oti[u];
+        if constexpr (Cumulative) {
+          work -= owork[u];
+          dn += odn[u];
+          dsl += ods[u];
+        }
+        fx(j) -= ofx[u];
+        fy(j) -= ofy[u];
+        tq(j) += otj[u];
+      }
+      fx(i) += f_x;
+      fy(i) += f_y;
+      tq(i) += t;
+      if constexpr (Cumulative) {
+        cum(i, tally::shear_work) += work;
+        cum(i, tally::diss_normal) += dn;
+        cum(i, tally::diss_tangential) += dtan;
+        cum(i, tally::diss_sliding) += dsl;
+      }
+    }
+  }
+};
+
 template <class ExecSpace, bool Cumulative>
 void newton_vector_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
                                const ContactLaw& law, const ForceOptions& opt, int colour) {
-  auto fx = sys.fx;
-  auto fy = sys.fy;
-  auto tq = sys.torque;
-  auto cum = sys.cumulative;
-  auto order = list.stripe_order;
-  auto offset = list.stripe_offset;
-  auto begin = list.owned_begin;
-  const double* x_ = sys.x.data();
-  const double* y_ = sys.y.data();
-  const double* vx_ = sys.vx.data();
-  const double* vy_ = sys.vy.data();
-  const double* w_ = sys.omega.data();
-  const double* d_ = sys.diameter.data();
-  const int* si_ = list.slot_i.data();
-  const int* sj_ = list.slot_j.data();
-  const int* sq_ = list.slot_q.data();
-  double* lsx_ = list.spring_x.data();
-  double* lsy_ = list.spring_y.data();
-  double* ofx_ = list.slot_fx.data();
-  double* ofy_ = list.slot_fy.data();
-  double* oti_ = list.slot_ti.data();
-  double* otj_ = list.slot_tj.data();
-  double* owork_ = list.slot_work.data();
-  double* odn_ = list.slot_dn.data();
-  double* odt_ = list.slot_dt.data();
-  double* ods_ = list.slot_ds.data();
-  double* osx_ = list.slot_sx.data();
-  double* osy_ = list.slot_sy.data();
-  const Box b_ = box;
-  const ContactLaw cl_ = law;
-  const double dt_ = opt.dt, dgamma_ = opt.dgamma;
-  Kokkos::parallel_for(
-      "sheardem::Force::newton_vector", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
-      [=](const int half_stripe) {
-        const int s = 2 * half_stripe + colour;
-        const int p0 = offset(s), p1 = offset(s + 1);
-        const int t0 = begin(p0), t1 = begin(p1);
-        // locals, so that the loop's stores cannot be taken to change them
-        const double *__restrict x = x_, *__restrict y = y_, *__restrict vx = vx_, *__restrict vy = vy_;
-        const double *__restrict w = w_, *__restrict d = d_;
-        const int *__restrict si = si_, *__restrict sj = sj_, *__restrict sq = sq_;
-        double *__restrict lsx = lsx_, *__restrict lsy = lsy_;
-        double *__restrict ofx = ofx_, *__restrict ofy = ofy_, *__restrict oti = oti_, *__restrict otj = otj_;
-        double *__restrict owork = owork_, *__restrict odn = odn_, *__restrict odt = odt_, *__restrict ods = ods_;
-        double *__restrict osx = osx_, *__restrict osy = osy_;
-        const Box b = b_;
-        const ContactLaw cl = cl_;
-        const double dt = dt_, dgamma = dgamma_;
-#pragma omp simd
-        for (int t = t0; t < t1; ++t) {
-          const int i = si[t], j = sj[t], q = sq[t];
-          ContactInput in;
-          in.dx = x[i] - x[j];
-          in.dy = y[i] - y[j];
-          b.minimum_image(in.dx, in.dy);
-          in.ri = 0.5 * d[i];
-          in.rj = 0.5 * d[j];
-          in.sx = lsx[q];
-          in.sy = lsy[q];
-          in.dvx = (vx[i] - vx[j]) + b.rate * in.dy;
-          in.dvy = vy[i] - vy[j];
-          in.wi = w[i];
-          in.wj = w[j];
-          const ContactOutput c = cl.evaluate(in, dt);
-          osx[t] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
-          osy[t] = c.sy;
-          ofx[t] = c.fx;
-          ofy[t] = c.fy;
-          oti[t] = c.ti;
-          otj[t] = c.tj;
-          if constexpr (Cumulative) {
-            const double work = dgamma * in.dy * c.fx;  // (zero when apart: c.fx = 0)
-            owork[t] = work;
-            odn[t] = c.diss_normal;
-            odt[t] = c.diss_tangential;
-            ods[t] = c.diss_sliding;
-          }
-        }
-        for (int p = p0; p < p1; ++p) {
-          const int i = order(p);
-          double f_x = 0.0, f_y = 0.0, t = 0.0, work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
-          for (int u = begin(p); u < begin(p + 1); ++u) {
-            const int j = sj[u], q = sq[u];
-            lsx[q] = osx[u];
-            lsy[q] = osy[u];
-            if constexpr (Cumulative) dtan += odt[u];
-            f_x += ofx[u];
-            f_y += ofy[u];
-            t += oti[u];
-            if constexpr (Cumulative) {
-              work -= owork[u];
-              dn += odn[u];
-              dsl += ods[u];
-            }
-            fx(j) -= ofx[u];
-            fy(j) -= ofy[u];
-            tq(j) += otj[u];
-          }
-          fx(i) += f_x;
-          fy(i) += f_y;
-          tq(i) += t;
-          if constexpr (Cumulative) {
-            cum(i, tally::shear_work) += work;
-            cum(i, tally::diss_normal) += dn;
-            cum(i, tally::diss_tangential) += dtan;
-            cum(i, tally::diss_sliding) += dsl;
-          }
-        }
-      });
+  Kokkos::parallel_for("sheardem::Force::newton_vector", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
+                       NewtonVectorStripes<ExecSpace, Cumulative>(sys, list, box, law, opt, colour));
 }
 
 // F = 0 and T = 0 (the newton kernel adds into them), one pass
