@@ -332,7 +332,8 @@ class Theory:
             cl = f["closure"].attrs if "closure" in f else {}
             self.closure = {k: (_attr_str(cl[k]) if isinstance(cl[k], (str, bytes)) else
                                 float(np.asarray(cl[k]).reshape(-1)[0])) for k in cl}
-            self.deck = parse_deck(_attr_str(f.attrs.get("resolved_deck", "")))
+            # "deck" (one name in every file); theory.h5 files written before held "resolved_deck"
+            self.deck = parse_deck(_attr_str(f.attrs.get("deck", f.attrs.get("resolved_deck", ""))))
             # issue 12: where first order holds (attributes of /validity; absent in older files)
             v = f["validity"].attrs if "validity" in f else None
             self.validity = None if v is None else {
