@@ -25,7 +25,8 @@ struct NeighborList {
   using memory_space = typename ExecSpace::memory_space;
   int capacity = 16;
   double skin = 0.3;
-  bool shares = true;  // allocate the gather kernel's share slots (and reverse)
+  bool shares = true;  // allocate the gather kernel's share slots (and reverse); also kept when
+                       // the box has too few cell rows for stripes (the newton kernel then gathers)
   Kokkos::View<int*, memory_space> count;
   Kokkos::View<int*, memory_space> first_owned;  // first slot of row i whose partner j > i
   Kokkos::View<int**, memory_space> neighbors;
@@ -49,7 +50,7 @@ struct NeighborList {
     neighbors = Kokkos::View<int**, memory_space>("sheardem::Neighbor::neighbors", n, capacity);
     spring_x = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_x", n, capacity);
     spring_y = Kokkos::View<double**, memory_space>("sheardem::Neighbor::spring_y", n, capacity);
-    const int share_cap = shares ? capacity : 0;
+    const int share_cap = with_shares() ? capacity : 0;
     reverse = Kokkos::View<int**, memory_space>("sheardem::Neighbor::reverse", n, share_cap);
     pair_fx = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fx", n, share_cap);
     pair_fy = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_fy", n, share_cap);
@@ -59,7 +60,9 @@ struct NeighborList {
   // Pairs with |r_ij| < r_i + r_j + skin. Springs are left zero (ContactHistory restores them).
   void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
     const int n = sys.n;
-    if (count.extent(0) != std::size_t(n) || reverse.extent(1) != std::size_t(shares ? capacity : 0)) allocate(n);
+    stripes = stripe_count(cells.nc);
+    if (count.extent(0) != std::size_t(n) || reverse.extent(1) != std::size_t(with_shares() ? capacity : 0))
+      allocate(n);
     for (;;) {
       const int needed = fill(sys, cells, box);
       if (needed > capacity) {
@@ -80,14 +83,17 @@ struct NeighborList {
   // Cut the nc cell rows into an even number of stripes (a multiple of 4 from 8 rows) of >= 2 rows (stripe s: rows
   // [s nc / S, (s+1) nc / S)); the cells are row-major and sorted within, so a stripe is one
   // range of cells.particles. Fewer than 4 rows: no stripes.
+  static int stripe_count(int nc) {
+    // an even number per colour where the rows allow it: two threads share a colour evenly
+    const int S = nc >= 8 ? 4 * (nc / 8) : 2 * (nc / 4);
+    return S >= 2 ? S : 0;
+  }
+  bool with_shares() const { return shares || stripes < 2; }
+
   void make_stripes(const CellList<ExecSpace>& cells) {
     const int nc = cells.nc;
-    // an even number per colour where the rows allow it: two threads share a colour evenly
-    stripes = nc >= 8 ? 4 * (nc / 8) : 2 * (nc / 4);
-    if (stripes < 2) {
-      stripes = 0;
-      return;
-    }
+    stripes = stripe_count(nc);
+    if (stripes < 2) return;
     if (stripe_order.extent(0) != cells.particles.extent(0))
       stripe_order = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_order", cells.particles.extent(0));
     Kokkos::deep_copy(stripe_order, cells.particles);
@@ -241,7 +247,7 @@ struct NeighborList {
     auto nb = neighbors;
     auto h = first_owned;
     auto rev = reverse;
-    const bool link = shares;
+    const bool link = with_shares();
     int missing = 0;
     Kokkos::parallel_reduce(
         "sheardem::Neighbor::link_halves", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i, int& bad) {

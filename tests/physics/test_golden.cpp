@@ -182,4 +182,21 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   RecordProperty("max_force_difference_over_max_force", std::to_string(worst_f / fmax));
 }
 
+// A box of fewer than 4 cell rows has no stripes: the newton kernel gathers, with share slots.
+TEST(Golden, TinyBoxRunsTheGatherShape) {
+  const Params p = test::deck(
+      "[system]\nn_particles = 24\nphi = 0.84\nrelax_steps = 200\nseed = 5\n[shear]\nrate = 2.5e-3\n"
+      "[run]\ndt = 0.02\n");
+  auto run = [&](ForceKernel k) {
+    Simulation<Exec> sim(p);
+    sim.use_force_kernel(k);
+    sim.initialize();
+    for (int s = 0; s < 300; ++s) sim.step(s % 50 == 0);
+    EXPECT_EQ(sim.neighbors().stripes, 0);
+    EXPECT_GT(sim.neighbors().pair_fx.extent(1), 0u);
+    return digest(sim);
+  };
+  EXPECT_EQ(run(ForceKernel::newton), run(ForceKernel::gather));
+}
+
 }  // namespace
