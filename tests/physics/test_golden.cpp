@@ -91,16 +91,25 @@ Golden golden_run(ForceKernel kernel) {
   return {digest(sim), budget_digest(sim)};
 }
 
+// Two builds, two sets of digests. An optimized build for a CPU with FMA (Release, -march=native
+// here) lets g++ contract a * b + c into fused multiply-adds where it sees fit (C++'s default
+// -ffp-contract=fast), so its last bits depend on the shape of the code; an unoptimized build
+// (the sanitizer suite, -O0) or one for a CPU without FMA does the arithmetic as written.
 // Recorded when the contact law was written without branches (#15), so that the host's pair loop
-// vectorizes: the same formulas, but g++ contracts a * b + c into fused multiply-adds in other
-// places of the new code, which moves the last bits (the digests recorded on main at aecd696,
-// before, were 0xcea7a77c667d373f / 0x6fc0af1df2a02ff4 for gather; the refactors of #13 and the
-// newton kernel left them unchanged until then). The newton kernel has its own summation order
-// (and its stripes: recorded again when they became a multiple of 4). Contraction is the
-// compiler's: a change of the vector loop's code can move the last bits of its tallies (seen
-// once: the spring store moved from the loop to the sums changed the budget digest only).
+// vectorizes: the same formulas, but FMAs in other places of the new code moved the last bits of
+// the optimized build (the digests recorded on main at aecd696, before, were 0xcea7a77c667d373f /
+// 0x6fc0af1df2a02ff4 for gather; the refactors of #13 and the newton kernel left them unchanged
+// until then). The newton kernel has its own summation order (and its stripes: recorded again when
+// they became a multiple of 4). Contraction is the compiler's: a change of the vector loop's code
+// can move the last bits of its tallies in the optimized build (seen once: the spring store moved
+// from the loop to the sums changed the budget digest only).
+#if defined(__OPTIMIZE__) && defined(__FMA__)
 constexpr std::uint64_t kGatherState = 0x4ac6343a0f95bbc1ull, kGatherBudgetSerial = 0xe87c40ade7fd3052ull;
 constexpr std::uint64_t kNewtonState = 0x898bc7f100faf651ull, kNewtonBudgetSerial = 0x8c58ea3d47bcd8a4ull;
+#else  // as written (recorded from the sanitizer build, -O0)
+constexpr std::uint64_t kGatherState = 0x39ed5f0d59bff0f2ull, kGatherBudgetSerial = 0xc2a2a3a041e10d2eull;
+constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0x5eb941cd4128f858ull;
+#endif
 
 TEST(Golden, GatherKernelTrajectoryUnchanged) {
   const Golden got = golden_run(ForceKernel::gather);
