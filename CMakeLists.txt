@@ -29,7 +29,23 @@ include(SheardemWarnings)
 # results unchanged); -march=native uses this CPU's vector units and FMA (measured +20-30 % in
 # particle-steps/s on 2 AMD EPYC cores). Off for binaries that must run on other machines.
 option(SHEARDEM_NATIVE "Compile host code for this machine's CPU (-march=native)" ON)
+# The arithmetic as written (SHEARDEM_EXACT_ARITHMETIC, on by default): no contraction of a * b + c
+# into a fused multiply-add (-ffp-contract=off on the host, --fmad=false in CUDA device code).
+# C++ lets the compiler contract where it sees fit, so without it the last bits of a trajectory
+# depend on -O, -march, -std and the shape of the code around a formula; with it every build of
+# one backend and thread count gives the same bits (tests/physics/test_golden.cpp pins them).
+# Measured cost on the host: none within the noise (docs/performance.md).
+option(SHEARDEM_EXACT_ARITHMETIC "No FMA contraction: the same bits from every build (golden digests)" ON)
 include(CheckCXXCompilerFlag)
+if(SHEARDEM_EXACT_ARITHMETIC)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
+  endif()
+  if(Kokkos_ENABLE_CUDA)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:--fmad=false>)  # (nvcc_wrapper passes it to nvcc)
+  endif()
+endif()
+add_feature_info(exact_arithmetic SHEARDEM_EXACT_ARITHMETIC "no FMA contraction (SHEARDEM_EXACT_ARITHMETIC)")
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
   if(SHEARDEM_NATIVE AND NOT Kokkos_ENABLE_CUDA AND NOT CMAKE_CROSSCOMPILING)

@@ -14,6 +14,7 @@
 #include <tuple>
 #include <vector>
 
+#include "sheardem/config.hpp"
 #include "support/fixtures.hpp"
 
 namespace {
@@ -91,27 +92,27 @@ Golden golden_run(ForceKernel kernel) {
   return {digest(sim), budget_digest(sim)};
 }
 
-// Two builds, two sets of digests. An optimized build for a CPU with FMA (Release, -march=native
-// here) lets g++ contract a * b + c into fused multiply-adds where it sees fit (C++'s default
-// -ffp-contract=fast), so its last bits depend on the shape of the code; an unoptimized build
-// (the sanitizer suite, -O0) or one for a CPU without FMA does the arithmetic as written.
-// Recorded when the contact law was written without branches (#15), so that the host's pair loop
-// vectorizes: the same formulas, but FMAs in other places of the new code moved the last bits of
-// the optimized build (the digests recorded on main at aecd696, before, were 0xcea7a77c667d373f /
-// 0x6fc0af1df2a02ff4 for gather; the refactors of #13 and the newton kernel left them unchanged
-// until then). The newton kernel has its own summation order (and its stripes: recorded again when
-// they became a multiple of 4). Contraction is the compiler's: a change of the vector loop's code
-// can move the last bits of its tallies in the optimized build (seen once: the spring store moved
-// from the loop to the sums changed the budget digest only).
-#if defined(__OPTIMIZE__) && defined(__FMA__)
-constexpr std::uint64_t kGatherState = 0x4ac6343a0f95bbc1ull, kGatherBudgetSerial = 0xe87c40ade7fd3052ull;
-constexpr std::uint64_t kNewtonState = 0x898bc7f100faf651ull, kNewtonBudgetSerial = 0x8c58ea3d47bcd8a4ull;
-#else  // as written (recorded from the sanitizer build, -O0)
+// The arithmetic as written (SHEARDEM_EXACT_ARITHMETIC, CMakeLists.txt: no FMA contraction), so
+// one set of digests holds for every build: Release or -O0, -march=native or not, C++17 or C++20.
+// History: the digests recorded on main at aecd696, before #13, were 0xcea7a77c667d373f /
+// 0x6fc0af1df2a02ff4 for gather, in a build that let g++ contract a * b + c into FMAs where it saw
+// fit; the refactors of #13 and the newton kernel of #15 left them unchanged until the contact law
+// was written without branches (#15), when FMAs in other places of the new code moved the last bits
+// (then 0x4ac6343a0f95bbc1 / 0xe87c40ade7fd3052 for gather). The C++20 build moved them again, which
+// is why contraction is now off. The digests below were first recorded from the -O0 sanitizer build
+// (no contraction there either) and are met unchanged by the Release builds without contraction.
+// The newton kernel has its own summation order (and its stripes: recorded again when they became
+// a multiple of 4).
+#ifdef SHEARDEM_EXACT_ARITHMETIC
+constexpr bool kPinned = true;
+#else
+constexpr bool kPinned = false;  // the bits are the compiler's: nothing to pin (the test says so)
+#endif
 constexpr std::uint64_t kGatherState = 0x39ed5f0d59bff0f2ull, kGatherBudgetSerial = 0xc2a2a3a041e10d2eull;
 constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0x5eb941cd4128f858ull;
-#endif
 
 TEST(Golden, GatherKernelTrajectoryUnchanged) {
+  if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
   const Golden got = golden_run(ForceKernel::gather);
   RecordProperty("state_digest", std::to_string(got.state));
   EXPECT_EQ(got.state, kGatherState) << std::hex << "state digest 0x" << got.state << " (recorded 0x" << kGatherState
@@ -123,6 +124,7 @@ TEST(Golden, GatherKernelTrajectoryUnchanged) {
 }
 
 TEST(Golden, NewtonKernelTrajectoryUnchanged) {
+  if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
   const Golden got = golden_run(ForceKernel::newton);
   RecordProperty("state_digest", std::to_string(got.state));
   EXPECT_EQ(got.state, kNewtonState) << std::hex << "state digest 0x" << got.state << " (recorded 0x" << kNewtonState
