@@ -14,6 +14,7 @@
 // (Over 400 lines because the two shapes share the law's call, the tallies and the context: one
 // file owns how a pair becomes forces.)
 #pragma once
+#include <stdexcept>
 #include <type_traits>
 
 #include "kernels/neighbor_list.hpp"
@@ -46,6 +47,21 @@ constexpr ForceKernel default_force_kernel() {
                                                                                     : ForceKernel::gather;
 }
 
+// What one pair gives the tallies: from the law's output (gather) or from the slot scratch the
+// law's SIMD loop left (newton). A separated pair gives zeros (the law's selects), so every term is
+// added unconditionally (adding +-0 to a sum changes no bit of it) but the counts.
+struct PairTerms {
+  double dx, dy;              // r_i - r_j (minimum image)
+  double fx, fy, xi, sx, sy;  // force on i, overlap, new spring
+  double work;                // dgamma dy fx (shear work on the pair: subtracted)
+  double dn, dt, ds;          // dissipation: normal, tangential, sliding
+  bool touching, sliding;
+  KOKKOS_INLINE_FUNCTION static PairTerms of(const ContactInput& in, const ContactOutput& c, double dgamma) {
+    return PairTerms{in.dx,   in.dy,         c.fx,          c.fy,           c.xi,       c.sx,     c.sy,
+                     dgamma * in.dy * c.fx, c.diss_normal, c.diss_tangential, c.diss_sliding, c.touching, c.sliding};
+  }
+};
+
 // The pair tallies one owner accumulates over its slots (Cumulative / Instant are compile-time,
 // so a step without tallies carries none of their arithmetic), then writes to its rows.
 template <bool Cumulative, bool Instant>
@@ -53,28 +69,27 @@ struct OwnerTallies {
   double work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
   double pxx = 0.0, pxy = 0.0, pyx = 0.0, pyy = 0.0, en = 0.0, et = 0.0, nct = 0.0, nsl = 0.0;
 
-  // a slot evaluated by the law (touching, or a spring being cleared)
-  KOKKOS_INLINE_FUNCTION void add(const ContactInput& in, const ContactOutput& c, const ContactLaw& law,
-                                  double dgamma) {
-    if constexpr (Cumulative) dtan += c.diss_tangential;  // also spends a cleared spring's energy
-    if (!c.touching) return;
+  // a slot evaluated by the law (touching, or a spring being cleared: its energy is in dt)
+  KOKKOS_INLINE_FUNCTION void add(const PairTerms& p, const ContactLaw& law) {
     if constexpr (Cumulative) {
-      work -= dgamma * in.dy * c.fx;
-      dn += c.diss_normal;
-      dsl += c.diss_sliding;
+      work -= p.work;
+      dn += p.dn;
+      dtan += p.dt;
+      dsl += p.ds;
     }
     if constexpr (Instant) {
-      pxx += in.dx * c.fx;
-      pxy += in.dx * c.fy;
-      pyx += in.dy * c.fx;
-      pyy += in.dy * c.fy;
-      en += 0.5 * law.k_n * c.xi * c.xi;
-      et += 0.5 * law.k_t * (c.sx * c.sx + c.sy * c.sy);
-      nct += 1.0;
-      nsl += c.sliding ? 1.0 : 0.0;
+      pxx += p.dx * p.fx;
+      pxy += p.dx * p.fy;
+      pyx += p.dy * p.fx;
+      pyy += p.dy * p.fy;
+      en += 0.5 * law.k_n * p.xi * p.xi;
+      et += 0.5 * law.k_t * (p.sx * p.sx + p.sy * p.sy);
+      nct += p.touching ? 1.0 : 0.0;
+      nsl += p.sliding ? 1.0 : 0.0;
     }
   }
 
+  // to the owner's rows: the cumulative ones added, the instant ones set
   template <class Cum, class Ins>
   KOKKOS_INLINE_FUNCTION void write(int i, const Cum& cum, const Ins& ins) const {
     if constexpr (Cumulative) {
@@ -173,7 +188,7 @@ void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSp
           pfx(i, k) = c.fx;  // zero when not touching
           pfy(i, k) = c.fy;
           ptj(i, k) = c.tj;
-          tally.add(in, c, ctx.law, ctx.dgamma);
+          tally.add(PairTerms::of(in, c, ctx.dgamma), ctx.law);
           if (!c.touching) continue;
           f_x += c.fx;
           f_y += c.fy;
@@ -213,72 +228,34 @@ void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
       });
 }
 
-// newton: the stripes of one colour, each particle's own sum and its partners' shares at once
+// newton, per stripe: (a) the law on every owner slot of the stripe in one SIMD loop (no branch:
+// separated pairs give zeros, physics/contact_law.hpp), its values left in the slot scratch
+// (NeighborList::slot_out); (b) in stripe order, each owner's sums and its partners' shares (the
+// partner's force straight into its row: Newton's third law) and the springs stored back.
 template <class ExecSpace, bool Cumulative, bool Instant>
-void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
-                        const ContactLaw& law, const ForceOptions& opt, int colour) {
-  const PairContext<ExecSpace> ctx(sys, list, box, law, opt);
-  auto order = list.stripe_order;
-  auto offset = list.stripe_offset;
-  Kokkos::parallel_for(
-      "sheardem::Force::newton", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
-      KOKKOS_LAMBDA(const int half_stripe) {
-        const int s = 2 * half_stripe + colour;
-        for (int p = offset(s); p < offset(s + 1); ++p) {
-          const int i = order(p);
-          double f_x = 0.0, f_y = 0.0, t = 0.0;
-          OwnerTallies<Cumulative, Instant> tally;
-          const auto o = ctx.owner(i);
-          ContactInput in;
-          ContactOutput c;
-          for (int k = ctx.first_owned(i); k < ctx.count(i); ++k) {
-            const int j = ctx.nb(i, k);
-            if (!ctx.evaluate(i, k, j, o, in, c)) continue;
-            tally.add(in, c, ctx.law, ctx.dgamma);
-            if (!c.touching) continue;
-            f_x += c.fx;
-            f_y += c.fy;
-            t += c.ti;
-            ctx.fx(j) -= c.fx;
-            ctx.fy(j) -= c.fy;
-            ctx.tq(j) += c.tj;
-          }
-          ctx.fx(i) += f_x;
-          ctx.fy(i) += f_y;
-          ctx.tq(i) += t;
-          tally.write(i, ctx.cum, ctx.ins);
-        }
-      });
-}
-
-// newton, vectorized (host, no instant tallies): per stripe, (a) the law on every owner slot of
-// the stripe in one SIMD loop (no branch: separated pairs give zeros, physics/contact_law.hpp),
-// values left in the slot scratch; (b) the same sums as newton_pair_forces, in the same order.
-// Adding a separated pair's zeros changes no bit, so (a)+(b) = newton_pair_forces.
-template <class ExecSpace, bool Cumulative>
-struct NewtonVectorStripes {
+struct NewtonStripes {
   using sys_t = System<ExecSpace>;
   typename sys_t::template view<double*> fx, fy, tq;
-  typename sys_t::template view<double**> cum;
+  typename sys_t::template view<double**> cum, ins;
   Kokkos::View<int*, typename ExecSpace::memory_space> order, offset, begin;
-  const double *x, *y, *vx, *vy, *w, *d;            // the state
-  const int *si, *sj, *sq;                           // the flat owner slots
-  double *lsx, *lsy;                                 // the springs, in their rows
-  double *ofx, *ofy, *oti, *otj, *owork, *odn, *odt, *ods, *osx, *osy;  // the slot scratch
+  const double *x, *y, *vx, *vy, *w, *d;  // the state
+  const int *si, *sj, *sq;                // the flat owner slots
+  double *lsx, *lsy;                      // the springs, in their rows
+  double* out[slot::count];               // the slot scratch, one column per value
   Box box;
   ContactLaw law;
   double dt, dgamma;
   int colour;
 
-  NewtonVectorStripes(const sys_t& sys, const NeighborList<ExecSpace>& l, const Box& b, const ContactLaw& cl,
-                      const ForceOptions& opt, int c)
-      : fx(sys.fx), fy(sys.fy), tq(sys.torque), cum(sys.cumulative), order(l.stripe_order), offset(l.stripe_offset),
-        begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()), vy(sys.vy.data()),
-        w(sys.omega.data()), d(sys.diameter.data()), si(l.slot_i.data()), sj(l.slot_j.data()), sq(l.slot_q.data()),
-        lsx(l.spring_x.data()), lsy(l.spring_y.data()), ofx(l.slot_fx.data()), ofy(l.slot_fy.data()),
-        oti(l.slot_ti.data()), otj(l.slot_tj.data()), owork(l.slot_work.data()), odn(l.slot_dn.data()),
-        odt(l.slot_dt.data()), ods(l.slot_ds.data()), osx(l.slot_sx.data()), osy(l.slot_sy.data()), box(b), law(cl),
-        dt(opt.dt), dgamma(opt.dgamma), colour(c) {}
+  NewtonStripes(const sys_t& sys, const NeighborList<ExecSpace>& l, const Box& b, const ContactLaw& cl,
+                const ForceOptions& opt, int c)
+      : fx(sys.fx), fy(sys.fy), tq(sys.torque), cum(sys.cumulative), ins(sys.instant), order(l.stripe_order),
+        offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
+        vy(sys.vy.data()), w(sys.omega.data()), d(sys.diameter.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
+        sq(l.slot_q.data()), lsx(l.spring_x.data()), lsy(l.spring_y.data()), box(b), law(cl), dt(opt.dt),
+        dgamma(opt.dgamma), colour(c) {
+    for (int v = 0; v < slot::count; ++v) out[v] = &l.slot_out(0, v);
+  }
 
   void operator()(const int half_stripe) const {
     const int s = 2 * half_stripe + colour;
@@ -287,16 +264,29 @@ struct NewtonVectorStripes {
     sum(p0, p1);
   }
 
-  // (a) slots [t0, t1): the law, results to the scratch
+  // r_i - r_j (minimum image) of slot t's pair: the same arithmetic in (a) and (b)
+  static void separation(const double* __restrict x_, const double* __restrict y_, int i, int j, const Box& b,
+                         double& dx, double& dy) {
+    dx = x_[i] - x_[j];
+    dy = y_[i] - y_[j];
+    b.minimum_image(dx, dy);
+  }
+
+  // (a) slots [t0, t1): the law, results to the scratch. The budget's columns are written on
+  // every step: without them g++ 12 does not vectorize the loop (the law's sliding selects become
+  // branches once their other uses are dead; measured 2.3x slower).
   void evaluate(const int t0, const int t1) const {
     // locals, so that the loop's stores cannot be taken to change them
     const double *__restrict x_ = x, *__restrict y_ = y, *__restrict vx_ = vx, *__restrict vy_ = vy;
     const double *__restrict w_ = w, *__restrict d_ = d;
     const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
     const double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
-    double *__restrict ofx_ = ofx, *__restrict ofy_ = ofy, *__restrict oti_ = oti, *__restrict otj_ = otj;
-    double *__restrict owork_ = owork, *__restrict odn_ = odn, *__restrict odt_ = odt, *__restrict ods_ = ods;
-    double *__restrict osx_ = osx, *__restrict osy_ = osy;
+    double *__restrict ofx = out[slot::fx], *__restrict ofy = out[slot::fy];
+    double *__restrict oti = out[slot::ti], *__restrict otj = out[slot::tj];
+    double *__restrict osx = out[slot::sx], *__restrict osy = out[slot::sy];
+    double *__restrict owork = out[slot::work], *__restrict odn = out[slot::diss_normal];
+    double *__restrict odt = out[slot::diss_tangential], *__restrict ods = out[slot::diss_sliding];
+    double *__restrict oxi = out[slot::xi], *__restrict oflags = out[slot::flags];
     const Box b = box;
     const ContactLaw cl = law;
     const double dt_ = dt, dgamma_ = dgamma;
@@ -304,9 +294,7 @@ struct NewtonVectorStripes {
     for (int t = t0; t < t1; ++t) {
       const int i = si_[t], j = sj_[t], q = sq_[t];
       ContactInput in;
-      in.dx = x_[i] - x_[j];
-      in.dy = y_[i] - y_[j];
-      b.minimum_image(in.dx, in.dy);
+      separation(x_, y_, i, j, b, in.dx, in.dy);
       in.ri = 0.5 * d_[i];
       in.rj = 0.5 * d_[j];
       in.sx = lsx_[q];
@@ -316,18 +304,20 @@ struct NewtonVectorStripes {
       in.wi = w_[i];
       in.wj = w_[j];
       const ContactOutput c = cl.evaluate(in, dt_);
-      osx_[t] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
-      osy_[t] = c.sy;
-      ofx_[t] = c.fx;
-      ofy_[t] = c.fy;
-      oti_[t] = c.ti;
-      otj_[t] = c.tj;
-      if constexpr (Cumulative) {
-        const double work = dgamma_ * in.dy * c.fx;  // (zero when apart: c.fx = 0)
-        owork_[t] = work;
-        odn_[t] = c.diss_normal;
-        odt_[t] = c.diss_tangential;
-        ods_[t] = c.diss_sliding;
+      const PairTerms p = PairTerms::of(in, c, dgamma_);
+      osx[t] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
+      osy[t] = c.sy;
+      ofx[t] = c.fx;
+      ofy[t] = c.fy;
+      oti[t] = c.ti;
+      otj[t] = c.tj;
+      owork[t] = p.work;
+      odn[t] = p.dn;
+      odt[t] = p.dt;
+      ods[t] = p.ds;
+      if constexpr (Instant) {
+        oxi[t] = c.xi;
+        oflags[t] = (c.touching ? 1.0 : 0.0) + (c.sliding ? 2.0 : 0.0);
       }
     }
   }
@@ -336,42 +326,54 @@ struct NewtonVectorStripes {
   void sum(const int p0, const int p1) const {
     for (int p = p0; p < p1; ++p) {
       const int i = order(p);
-      double f_x = 0.0, f_y = 0.0, t = 0.0, work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
+      double f_x = 0.0, f_y = 0.0, t = 0.0;
+      OwnerTallies<Cumulative, Instant> tally;
       for (int u = begin(p); u < begin(p + 1); ++u) {
         const int j = sj[u], q = sq[u];
-        lsx[q] = osx[u];
-        lsy[q] = osy[u];
-        if constexpr (Cumulative) dtan += odt[u];
-        f_x += ofx[u];
-        f_y += ofy[u];
-        t += oti[u];
-        if constexpr (Cumulative) {
-          work -= owork[u];
-          dn += odn[u];
-          dsl += ods[u];
-        }
-        fx(j) -= ofx[u];
-        fy(j) -= ofy[u];
-        tq(j) += otj[u];
+        lsx[q] = out[slot::sx][u];
+        lsy[q] = out[slot::sy][u];
+        f_x += out[slot::fx][u];
+        f_y += out[slot::fy][u];
+        t += out[slot::ti][u];
+        fx(j) -= out[slot::fx][u];
+        fy(j) -= out[slot::fy][u];
+        tq(j) += out[slot::tj][u];
+        if constexpr (Cumulative || Instant) tally.add(terms(i, j, u), law);
       }
       fx(i) += f_x;
       fy(i) += f_y;
       tq(i) += t;
-      if constexpr (Cumulative) {
-        cum(i, tally::shear_work) += work;
-        cum(i, tally::diss_normal) += dn;
-        cum(i, tally::diss_tangential) += dtan;
-        cum(i, tally::diss_sliding) += dsl;
-      }
+      tally.write(i, cum, ins);
     }
+  }
+
+  // slot u's PairTerms from the scratch (and, for the instant tallies, the pair's separation)
+  PairTerms terms(int i, int j, int u) const {
+    PairTerms p{};
+    if constexpr (Instant) separation(x, y, i, j, box, p.dx, p.dy);
+    p.fx = out[slot::fx][u];
+    p.fy = out[slot::fy][u];
+    p.sx = out[slot::sx][u];
+    p.sy = out[slot::sy][u];
+    p.work = out[slot::work][u];
+    p.dn = out[slot::diss_normal][u];
+    p.dt = out[slot::diss_tangential][u];
+    p.ds = out[slot::diss_sliding][u];
+    if constexpr (Instant) {
+      p.xi = out[slot::xi][u];
+      const double flags = out[slot::flags][u];
+      p.touching = flags == 1.0 || flags == 3.0;
+      p.sliding = flags >= 2.0;
+    }
+    return p;
   }
 };
 
-template <class ExecSpace, bool Cumulative>
-void newton_vector_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
-                               const ContactLaw& law, const ForceOptions& opt, int colour) {
-  Kokkos::parallel_for("sheardem::Force::newton_vector", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
-                       NewtonVectorStripes<ExecSpace, Cumulative>(sys, list, box, law, opt, colour));
+template <class ExecSpace, bool Cumulative, bool Instant>
+void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
+                        const ContactLaw& law, const ForceOptions& opt, int colour) {
+  Kokkos::parallel_for("sheardem::Force::newton", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
+                       NewtonStripes<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour));
 }
 
 // F = 0 and T = 0 (the newton kernel adds into them), one pass
@@ -395,11 +397,10 @@ void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpac
   constexpr bool host = std::is_same<typename ExecSpace::memory_space, Kokkos::HostSpace>::value;
   if constexpr (host) {
     if (kernel == ForceKernel::newton && list.stripes >= 2) {
+      if (!list.slots) throw std::logic_error("sheardem: the newton kernel needs a list built with slots");
       clear_forces(sys);
-      for (int colour = 0; colour < 2; ++colour) {
-        if constexpr (!Instant) newton_vector_pair_forces<ExecSpace, Cumulative>(sys, list, box, law, opt, colour);
-        else newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour);
-      }
+      for (int colour = 0; colour < 2; ++colour)
+        newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour);
       return;
     }
   }

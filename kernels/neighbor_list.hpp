@@ -20,6 +20,13 @@
 
 namespace sheardem {
 
+// The columns of the newton kernel's slot scratch (NeighborList::slot_out, kernels/forces.hpp):
+// the pair's force and torques, the new spring, the budget's terms, and for the instant tallies the
+// overlap and flags (1 touching, 2 sliding).
+namespace slot {
+enum : int { fx, fy, ti, tj, sx, sy, work, diss_normal, diss_tangential, diss_sliding, xi, flags, count };
+}
+
 template <class ExecSpace>
 struct NeighborList {
   using memory_space = typename ExecSpace::memory_space;
@@ -27,6 +34,7 @@ struct NeighborList {
   double skin = 0.3;
   bool shares = true;  // allocate the gather kernel's share slots (and reverse); also kept when
                        // the box has too few cell rows for stripes (the newton kernel then gathers)
+  bool slots = false;  // build the stripes' flat owner slots and their scratch (the newton kernel)
   Kokkos::View<int*, memory_space> count;
   Kokkos::View<int*, memory_space> first_owned;  // first slot of row i whose partner j > i
   Kokkos::View<int**, memory_space> neighbors;
@@ -41,8 +49,9 @@ struct NeighborList {
   // partner slot_j(t). The host's vector kernel walks them (kernels/forces.hpp).
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
   // that kernel's scratch, one value per owner slot: force and torques of the pair, its tallies
-  Kokkos::View<double*, memory_space> slot_fx, slot_fy, slot_ti, slot_tj, slot_work, slot_dn, slot_dt, slot_ds;
-  Kokkos::View<double*, memory_space> slot_sx, slot_sy;  // the new spring, stored back in order
+  // What the law leaves in slot t for the sums: slot_out(t, slot::fx) ... (one column per value,
+  // contiguous: LayoutLeft). Allocated only for the newton kernel (no `shares`).
+  Kokkos::View<double**, Kokkos::LayoutLeft, memory_space> slot_out;
 
   void allocate(int n) {
     count = Kokkos::View<int*, memory_space>("sheardem::Neighbor::count", n);
@@ -93,7 +102,7 @@ struct NeighborList {
   void make_stripes(const CellList<ExecSpace>& cells) {
     const int nc = cells.nc;
     stripes = stripe_count(nc);
-    if (stripes < 2) return;
+    if (stripes < 2 || !slots) return;
     if (stripe_order.extent(0) != cells.particles.extent(0))
       stripe_order = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_order", cells.particles.extent(0));
     Kokkos::deep_copy(stripe_order, cells.particles);
@@ -127,20 +136,10 @@ struct NeighborList {
     if (slot_i.extent(0) < std::size_t(total)) {
       const int m = total + total / 8;  // room to grow a little before the next reallocation
       auto make = [m](const char* label) { return Kokkos::View<int*, memory_space>(std::string(label), m); };
-      auto make_d = [m](const char* label) { return Kokkos::View<double*, memory_space>(std::string(label), m); };
       slot_i = make("sheardem::Neighbor::slot_i");
       slot_j = make("sheardem::Neighbor::slot_j");
       slot_q = make("sheardem::Neighbor::slot_q");
-      slot_fx = make_d("sheardem::Neighbor::slot_fx");
-      slot_fy = make_d("sheardem::Neighbor::slot_fy");
-      slot_ti = make_d("sheardem::Neighbor::slot_ti");
-      slot_tj = make_d("sheardem::Neighbor::slot_tj");
-      slot_work = make_d("sheardem::Neighbor::slot_work");
-      slot_dn = make_d("sheardem::Neighbor::slot_dn");
-      slot_dt = make_d("sheardem::Neighbor::slot_dt");
-      slot_ds = make_d("sheardem::Neighbor::slot_ds");
-      slot_sx = make_d("sheardem::Neighbor::slot_sx");
-      slot_sy = make_d("sheardem::Neighbor::slot_sy");
+      slot_out = Kokkos::View<double**, Kokkos::LayoutLeft, memory_space>("sheardem::Neighbor::slot_out", m, slot::count);
     }
     auto si = slot_i;
     auto sj = slot_j;

@@ -30,15 +30,18 @@ double view_bytes(const V&... v) {
   return (0.0 + ... + double(v.span() * sizeof(typename V::value_type)));
 }
 
+// Every View the run holds per particle: the system's (its field table), the list's (slots,
+// shares, stripes and the newton kernel's flat slots and scratch) and the history's.
 template <class ExecSpace>
 double device_bytes(Simulation<ExecSpace>& sim) {
   const auto& s = sim.system();
   const auto& l = sim.neighbors();
   const auto& h = sim.history();
-  return view_bytes(s.id, s.species, s.diameter, s.x, s.y, s.vx, s.vy, s.omega, s.fx, s.fy, s.torque, s.drx, s.dry,
-                    s.cumulative, s.instant) +
+  double bytes = 0.0;
+  for_each_field([&](auto f) { bytes += view_bytes(decltype(f)::of(s)); });
+  return bytes +
          view_bytes(l.count, l.first_owned, l.neighbors, l.reverse, l.spring_x, l.spring_y, l.pair_fx, l.pair_fy, l.pair_tj,
-                    l.stripe_order, l.stripe_offset) +
+                    l.stripe_order, l.stripe_offset, l.owned_begin, l.slot_i, l.slot_j, l.slot_q, l.slot_out) +
          view_bytes(h.count, h.partner, h.sx, h.sy);
 }
 

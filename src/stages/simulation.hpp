@@ -64,6 +64,7 @@ class Simulation {
     iopt_ = run_.integrator();
     list_.skin = run_.skin;
     list_.shares = uses_shares(kernel_);
+    list_.slots = !list_.shares;
     cells_.setup(box_.L, run_.cutoff);
   }
 
@@ -154,17 +155,19 @@ class Simulation {
   void request_rebuild() { force_rebuild_ = true; }
 
   // The shape of the force kernel (forces.hpp; the backend's default unless a test or the bench
-  // asks for the other); a built list is rebuilt at once (springs kept) for its slots.
+  // asks for the other); a built list is rebuilt at once (springs kept) for its slots. newton is
+  // a host shape: asking for it on a device backend is an error, not a silent gather.
   void use_force_kernel(ForceKernel k) {
+    if (k == ForceKernel::newton && default_force_kernel<ExecSpace>() != ForceKernel::newton)
+      throw std::invalid_argument("sheardem: force kernel 'newton' runs on host backends only (this one: " +
+                                  std::string(ExecSpace::name()) + "); use 'gather'");
     kernel_ = k;
     list_.shares = uses_shares(k);
+    list_.slots = !list_.shares;  // (a test comparing the shapes sets both before the build)
     if (list_valid_) rebuild();
   }
   ForceKernel force_kernel() const { return kernel_; }
-  // the gather shape needs the share slots; a device backend always runs gather (forces.hpp)
-  static bool uses_shares(ForceKernel k) {
-    return k == ForceKernel::gather || default_force_kernel<ExecSpace>() == ForceKernel::gather;
-  }
+  static bool uses_shares(ForceKernel k) { return k == ForceKernel::gather; }
 
   // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
   void set_profile(StageTimes* t) { profile_ = t; }

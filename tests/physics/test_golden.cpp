@@ -151,6 +151,7 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
       "[run]\ndt = 0.02\nreorder_every = 0\n");
   Simulation<Exec> sim(p);
   sim.use_force_kernel(ForceKernel::gather);
+  sim.neighbors().slots = true;  // both shapes' slots in the one list
   sim.initialize();
   for (int s = 0; s < 300; ++s) sim.step();
   ASSERT_GE(sim.neighbors().stripes, 4);

@@ -86,16 +86,19 @@ const std::string& whole_run() {
 
 // On OpenMP every value within 1e-12 of its dataset's largest, but the fast path's measured error
 // (|F_fast - F_direct| / |F|, ~1e-8: a difference of two sums, so the atomics' reordering moves
-// it by ~1e-16 / 1e-8 relative) within 1e-6, and the anisotropy fit and its jackknife within 1e-9:
-// a Gauss-Newton fit of ~1e3 bins and its leave-one-block-out refits amplify the reordering's
-// ~1e-16 to 1e-12 - 1e-11 (seen: 4.7e-12 on index_j3_h14 on a loaded 2-core machine).
+// it by ~1e-16 / 1e-8 relative) within 1e-6, and the anisotropy fit and its jackknife within 1e-6:
+// the Gauss-Newton fit (src/spectrum/anisotropy.cpp) stops where no step lowers the residual and
+// accepts that point when the last step was under 1e-6, so the reordering's ~1e-16 can move the
+// iteration it stops at and the result by up to that step (seen on a loaded 2-core machine:
+// 4.7e-12, and on 2026-12-15 2.3e-8 relative on index_j3_h14 and 2e-7 on systematic). Serial is
+// compared bitwise.
 void expect_same_spectrum(const std::string& a, const std::string& b) {
   const test::H5Comparison c =
       kSerial ? test::compare_h5(a + "/spectrum.h5", b + "/spectrum.h5")
               : test::compare_h5(a + "/spectrum.h5", b + "/spectrum.h5", kTol,
                                  {{"/samples/error_estimate", 1e-6}, {"/@error_estimate", 1e-6},
-                                  {"/anisotropy/", 1e-9}, {"/anisotropy_index", 1e-9},
-                                  {"/anisotropy_index_se", 1e-9}, {"/errors/", 1e-9}});
+                                  {"/anisotropy/", 1e-6}, {"/anisotropy_index", 1e-6},
+                                  {"/anisotropy_index_se", 1e-6}, {"/errors/", 1e-6}});
   EXPECT_TRUE(c.equal()) << c.report();
   EXPECT_GT(c.datasets, 30);
   EXPECT_GT(c.values, 40u * 256u);  // the block maps at least
