@@ -245,7 +245,7 @@ struct NewtonStripes {
   Box box;
   ContactLaw law;
   double dt, dgamma;
-  int colour;
+  int colour, block_slots;
 
   NewtonStripes(const sys_t& sys, const NeighborList<ExecSpace>& l, const Box& b, const ContactLaw& cl,
                 const ForceOptions& opt, int c)
@@ -253,15 +253,20 @@ struct NewtonStripes {
         offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
         vy(sys.vy.data()), w(sys.omega.data()), d(sys.diameter.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
         sq(l.slot_q.data()), lsx(l.spring_x.data()), lsy(l.spring_y.data()), box(b), law(cl), dt(opt.dt),
-        dgamma(opt.dgamma), colour(c) {
+        dgamma(opt.dgamma), colour(c), block_slots(l.block_slots) {
     for (int v = 0; v < slot::count; ++v) out[v] = &l.slot_out(0, v);
   }
 
-  void operator()(const int half_stripe) const {
-    const int s = 2 * half_stripe + colour;
+  // stripe 2 h + colour, a block of slot_block particles at a time, in its rows of the scratch
+  void operator()(const int h) const {
+    const int s = 2 * h + colour;
     const int p0 = offset(s), p1 = offset(s + 1);
-    evaluate(begin(p0), begin(p1));
-    sum(p0, p1);
+    for (int pb = p0; pb < p1; pb += NeighborList<ExecSpace>::slot_block) {
+      const int pe = pb + NeighborList<ExecSpace>::slot_block < p1 ? pb + NeighborList<ExecSpace>::slot_block : p1;
+      const int row0 = h * block_slots;  // slot begin(pb) + r's values in scratch row row0 + r
+      evaluate(begin(pb), begin(pe), row0);
+      sum(pb, pe, row0);
+    }
   }
 
   // r_i - r_j (minimum image) of slot t's pair: the same arithmetic in (a) and (b)
@@ -275,18 +280,18 @@ struct NewtonStripes {
   // (a) slots [t0, t1): the law, results to the scratch. The budget's columns are written on
   // every step: without them g++ 12 does not vectorize the loop (the law's sliding selects become
   // branches once their other uses are dead; measured 2.3x slower).
-  void evaluate(const int t0, const int t1) const {
+  void evaluate(const int t0, const int t1, const int row0) const {
     // locals, so that the loop's stores cannot be taken to change them
     const double *__restrict x_ = x, *__restrict y_ = y, *__restrict vx_ = vx, *__restrict vy_ = vy;
     const double *__restrict w_ = w, *__restrict d_ = d;
     const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
     const double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
-    double *__restrict ofx = out[slot::fx], *__restrict ofy = out[slot::fy];
-    double *__restrict oti = out[slot::ti], *__restrict otj = out[slot::tj];
-    double *__restrict osx = out[slot::sx], *__restrict osy = out[slot::sy];
-    double *__restrict owork = out[slot::work], *__restrict odn = out[slot::diss_normal];
-    double *__restrict odt = out[slot::diss_tangential], *__restrict ods = out[slot::diss_sliding];
-    double *__restrict oxi = out[slot::xi], *__restrict oflags = out[slot::flags];
+    double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
+    double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
+    double *__restrict osx = out[slot::sx] + row0, *__restrict osy = out[slot::sy] + row0;
+    double *__restrict owork = out[slot::work] + row0, *__restrict odn = out[slot::diss_normal] + row0;
+    double *__restrict odt = out[slot::diss_tangential] + row0, *__restrict ods = out[slot::diss_sliding] + row0;
+    double *__restrict oxi = out[slot::xi] + row0, *__restrict oflags = out[slot::flags] + row0;
     const Box b = box;
     const ContactLaw cl = law;
     const double dt_ = dt, dgamma_ = dgamma;
@@ -305,40 +310,41 @@ struct NewtonStripes {
       in.wj = w_[j];
       const ContactOutput c = cl.evaluate(in, dt_);
       const PairTerms p = PairTerms::of(in, c, dgamma_);
-      osx[t] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
-      osy[t] = c.sy;
-      ofx[t] = c.fx;
-      ofy[t] = c.fy;
-      oti[t] = c.ti;
-      otj[t] = c.tj;
-      owork[t] = p.work;
-      odn[t] = p.dn;
-      odt[t] = p.dt;
-      ods[t] = p.ds;
+      osx[t - t0] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
+      osy[t - t0] = c.sy;
+      ofx[t - t0] = c.fx;
+      ofy[t - t0] = c.fy;
+      oti[t - t0] = c.ti;
+      otj[t - t0] = c.tj;
+      owork[t - t0] = p.work;
+      odn[t - t0] = p.dn;
+      odt[t - t0] = p.dt;
+      ods[t - t0] = p.ds;
       if constexpr (Instant) {
-        oxi[t] = c.xi;
-        oflags[t] = (c.touching ? 1.0 : 0.0) + (c.sliding ? 2.0 : 0.0);
+        oxi[t - t0] = c.xi;
+        oflags[t - t0] = (c.touching ? 1.0 : 0.0) + (c.sliding ? 2.0 : 0.0);
       }
     }
   }
 
   // (b) particles [p0, p1) of the stripe order: springs back to the rows, the sums
-  void sum(const int p0, const int p1) const {
+  void sum(const int p0, const int p1, const int row0) const {
+    const int shift = row0 - begin(p0);
     for (int p = p0; p < p1; ++p) {
       const int i = order(p);
       double f_x = 0.0, f_y = 0.0, t = 0.0;
       OwnerTallies<Cumulative, Instant> tally;
       for (int u = begin(p); u < begin(p + 1); ++u) {
-        const int j = sj[u], q = sq[u];
-        lsx[q] = out[slot::sx][u];
-        lsy[q] = out[slot::sy][u];
-        f_x += out[slot::fx][u];
-        f_y += out[slot::fy][u];
-        t += out[slot::ti][u];
-        fx(j) -= out[slot::fx][u];
-        fy(j) -= out[slot::fy][u];
-        tq(j) += out[slot::tj][u];
-        if constexpr (Cumulative || Instant) tally.add(terms(i, j, u), law);
+        const int j = sj[u], q = sq[u], r = u + shift;
+        lsx[q] = out[slot::sx][r];
+        lsy[q] = out[slot::sy][r];
+        f_x += out[slot::fx][r];
+        f_y += out[slot::fy][r];
+        t += out[slot::ti][r];
+        fx(j) -= out[slot::fx][r];
+        fy(j) -= out[slot::fy][r];
+        tq(j) += out[slot::tj][r];
+        if constexpr (Cumulative || Instant) tally.add(terms(i, j, r), law);
       }
       fx(i) += f_x;
       fy(i) += f_y;
@@ -347,7 +353,7 @@ struct NewtonStripes {
     }
   }
 
-  // slot u's PairTerms from the scratch (and, for the instant tallies, the pair's separation)
+  // scratch row u's PairTerms (and, for the instant tallies, the pair's separation)
   PairTerms terms(int i, int j, int u) const {
     PairTerms p{};
     if constexpr (Instant) separation(x, y, i, j, box, p.dx, p.dy);

@@ -49,8 +49,12 @@ struct NeighborList {
   // partner slot_j(t). The host's vector kernel walks them (kernels/forces.hpp).
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
   // that kernel's scratch, one value per owner slot: force and torques of the pair, its tallies
-  // What the law leaves in slot t for the sums: slot_out(t, slot::fx) ... (one column per value,
-  // contiguous: LayoutLeft). Allocated only for the newton kernel (no `shares`).
+  // What the law leaves for the sums, one block of slot_block particles at a time: stripe pair h
+  // (stripes 2h and 2h + 1, never at once) has rows [h block_slots, (h + 1) block_slots) of
+  // slot_out(row, slot::fx) ... (one column per value, contiguous: LayoutLeft), so the scratch
+  // stays in the L1 cache and its size does not grow with N. Only for the newton kernel (`slots`).
+  static constexpr int slot_block = 64;
+  int block_slots = 0;  // slot_block * capacity: room for the owner slots of any block
   Kokkos::View<double**, Kokkos::LayoutLeft, memory_space> slot_out;
 
   void allocate(int n) {
@@ -139,8 +143,11 @@ struct NeighborList {
       slot_i = make("sheardem::Neighbor::slot_i");
       slot_j = make("sheardem::Neighbor::slot_j");
       slot_q = make("sheardem::Neighbor::slot_q");
-      slot_out = Kokkos::View<double**, Kokkos::LayoutLeft, memory_space>("sheardem::Neighbor::slot_out", m, slot::count);
     }
+    block_slots = slot_block * capacity;
+    const std::size_t rows = std::size_t(stripes / 2) * std::size_t(block_slots);
+    if (slot_out.extent(0) < rows)
+      slot_out = Kokkos::View<double**, Kokkos::LayoutLeft, memory_space>("sheardem::Neighbor::slot_out", rows, slot::count);
     auto si = slot_i;
     auto sj = slot_j;
     auto sq = slot_q;
