@@ -111,28 +111,25 @@ constexpr bool kPinned = false;  // the bits are the compiler's: nothing to pin 
 constexpr std::uint64_t kGatherState = 0x39ed5f0d59bff0f2ull, kGatherBudgetSerial = 0xc2a2a3a041e10d2eull;
 constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0x5eb941cd4128f858ull;
 
+// The run of one kernel against its recorded digests (the budget's on Serial only).
+void expect_golden(ForceKernel kernel, std::uint64_t state, std::uint64_t budget_serial) {
+  const Golden got = golden_run(kernel);
+  ::testing::Test::RecordProperty("state_digest", std::to_string(got.state));
+  EXPECT_EQ(got.state, state) << std::hex << "state digest 0x" << got.state << " (recorded 0x" << state << ")";
+  if (std::string(SHEARDEM_TEST_BACKEND) == "Serial") {
+    EXPECT_EQ(got.budget, budget_serial)
+        << std::hex << "budget digest 0x" << got.budget << " (recorded 0x" << budget_serial << ")";
+  }
+}
+
 TEST(Golden, GatherKernelTrajectoryUnchanged) {
   if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
-  const Golden got = golden_run(ForceKernel::gather);
-  RecordProperty("state_digest", std::to_string(got.state));
-  EXPECT_EQ(got.state, kGatherState) << std::hex << "state digest 0x" << got.state << " (recorded 0x" << kGatherState
-                                     << ")";
-  if (std::string(SHEARDEM_TEST_BACKEND) == "Serial") {
-    EXPECT_EQ(got.budget, kGatherBudgetSerial)
-        << std::hex << "budget digest 0x" << got.budget << " (recorded 0x" << kGatherBudgetSerial << ")";
-  }
+  expect_golden(ForceKernel::gather, kGatherState, kGatherBudgetSerial);
 }
 
 TEST(Golden, NewtonKernelTrajectoryUnchanged) {
   if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
-  const Golden got = golden_run(ForceKernel::newton);
-  RecordProperty("state_digest", std::to_string(got.state));
-  EXPECT_EQ(got.state, kNewtonState) << std::hex << "state digest 0x" << got.state << " (recorded 0x" << kNewtonState
-                                     << ")";
-  if (std::string(SHEARDEM_TEST_BACKEND) == "Serial") {
-    EXPECT_EQ(got.budget, kNewtonBudgetSerial)
-        << std::hex << "budget digest 0x" << got.budget << " (recorded 0x" << kNewtonBudgetSerial << ")";
-  }
+  expect_golden(ForceKernel::newton, kNewtonState, kNewtonBudgetSerial);
 }
 
 template <class V>

@@ -62,6 +62,15 @@ int run(const std::string& dir, bool restart, std::int64_t abandon = -1, const s
   return run_simulation(p, resolved_toml(p), o);
 }
 
+// A quiet restart into dir.
+RunOptions quiet_restart(const std::string& dir) {
+  RunOptions o;
+  o.out_dir = dir;
+  o.restart = true;
+  o.quiet = true;
+  return o;
+}
+
 std::int64_t n_samples(const std::string& file) {
   return io::H5File::open_read(file).read_attr<std::int64_t>("/", "n_samples");
 }
@@ -245,12 +254,8 @@ TEST(RestartSpectrum, DifferentSpectrumSettingsAreRefused) {
     if (at != std::string::npos) text.erase(at + 1, text.find('\n', at + 1) - at);
     text += std::string(cs.toml) + "\n";
     const Params p = parse_deck(text, "<refusal>");
-    RunOptions o;
-    o.out_dir = dir;
-    o.restart = true;
-    o.quiet = true;
     try {
-      run_simulation(p, resolved_toml(p), o);
+      run_simulation(p, resolved_toml(p), quiet_restart(dir));
       ADD_FAILURE() << cs.key << ": the restart was not refused";
     } catch (const DeckError& e) {
       EXPECT_EQ(e.key(), cs.key);
@@ -263,12 +268,8 @@ TEST(RestartSpectrum, DifferentSpectrumSettingsAreRefused) {
   {  // spectrum disabled in the deck
     Params p = parse_deck(deck_text(), "<refusal>");
     p.spectrum.enabled = false;
-    RunOptions o;
-    o.out_dir = dir;
-    o.restart = true;
-    o.quiet = true;
     try {
-      run_simulation(p, resolved_toml(p), o);
+      run_simulation(p, resolved_toml(p), quiet_restart(dir));
       ADD_FAILURE() << "spectrum.enabled: the restart was not refused";
     } catch (const DeckError& e) {
       EXPECT_EQ(e.key(), "spectrum.enabled");
