@@ -29,7 +29,8 @@ void expect_error(const std::string& text, const std::string& key, const std::st
 void expect_same_theory(const TheoryParams& a, const TheoryParams& b) {
   EXPECT_EQ(a.closure, b.closure);
   EXPECT_EQ(a.contact, b.contact);
-  const double TheoryParams::*reals[] = {
+  using RealMember = const double TheoryParams::*;  // (an alias: nvcc's rewrite of the plain form warns)
+  const RealMember reals[] = {
       &TheoryParams::mu_c, &TheoryParams::phi0, &TheoryParams::eps, &TheoryParams::theta0,
       &TheoryParams::a0_over_kn, &TheoryParams::phi_inf, &TheoryParams::phi_c, &TheoryParams::p0,
       &TheoryParams::p_phi, &TheoryParams::p_theta, &TheoryParams::eta0, &TheoryParams::eta_phi,
