@@ -48,11 +48,11 @@ struct NeighborList {
   // [owned_begin(p), owned_begin(p + 1))): slot t is row slot_i(t)'s slot k = slot_q(t) - i capacity,
   // partner slot_j(t). The host's vector kernel walks them (kernels/forces.hpp).
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
-  // that kernel's scratch, one value per owner slot: force and torques of the pair, its tallies
   // What the law leaves for the sums, one block of slot_block particles at a time: stripe pair h
   // (stripes 2h and 2h + 1, never at once) has rows [h block_slots, (h + 1) block_slots) of
   // slot_out(row, slot::fx) ... (one column per value, contiguous: LayoutLeft), so the scratch
-  // stays in the L1 cache and its size does not grow with N. Only for the newton kernel (`slots`).
+  // in use (~17 kB per block) stays in the L1 cache and does not grow with N. Only for the newton
+  // kernel (`slots`).
   static constexpr int slot_block = 64;
   int block_slots = 0;  // slot_block * capacity: room for the owner slots of any block
   Kokkos::View<double**, Kokkos::LayoutLeft, memory_space> slot_out;

@@ -101,6 +101,9 @@ Golden golden_run(ForceKernel kernel) {
 // (then 0x4ac6343a0f95bbc1 / 0xe87c40ade7fd3052 for gather). The C++20 build moved them again, which
 // is why contraction is now off. The digests below were first recorded from the -O0 sanitizer build
 // (no contraction there either) and are met unchanged by the Release builds without contraction.
+// They are also the digests of the code before #13 (63b1c31: aecd696 and this test) built with
+// -ffp-contract=off: gather 0x39ed5f0d59bff0f2 / 0xc2a2a3a041e10d2e, measured 2026-12-15. In the
+// arithmetic as written, the refactors of #13 and the branch-free law of #15 moved no bit.
 // The newton kernel has its own summation order (and its stripes: recorded again when they became
 // a multiple of 4).
 #ifdef SHEARDEM_EXACT_ARITHMETIC
