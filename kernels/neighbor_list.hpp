@@ -103,9 +103,9 @@ struct NeighborList {
   }
   bool with_shares() const { return shares || stripes < 2; }
 
+  // (stripes: counted by build before the rows were filled, for with_shares())
   void make_stripes(const CellList<ExecSpace>& cells) {
     const int nc = cells.nc;
-    stripes = stripe_count(nc);
     if (stripes < 2 || !slots) return;
     if (stripe_order.extent(0) != cells.particles.extent(0))
       stripe_order = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_order", cells.particles.extent(0));

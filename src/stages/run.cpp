@@ -231,12 +231,6 @@ int run_on(const Params& p, const std::string& deck, const RunOptions& o) {
 
 }  // namespace
 
-#ifdef SHEARDEM_EXACT_ARITHMETIC
-constexpr bool kExactArithmetic = true;
-#else
-constexpr bool kExactArithmetic = false;
-#endif
-
 std::string build_banner(const std::string& backend) {
   int threads = 1;
 #ifdef KOKKOS_ENABLE_OPENMP
@@ -245,7 +239,7 @@ std::string build_banner(const std::string& backend) {
   return fmt::format(
       "sheardem {} | Kokkos {}.{}.{} | execution space {} ({} threads) | precision double{} | build {} | {}\n",
       SHEARDEM_VERSION, KOKKOS_VERSION / 10000, KOKKOS_VERSION / 100 % 100, KOKKOS_VERSION % 100, backend, threads,
-      kExactArithmetic ? ", no FMA contraction" : ", FMA contraction", SHEARDEM_BUILD_TYPE, SHEARDEM_CXX_COMPILER);
+      SHEARDEM_EXACT_ARITHMETIC ? ", no FMA contraction" : ", FMA contraction", SHEARDEM_BUILD_TYPE, SHEARDEM_CXX_COMPILER);
 }
 
 int run_simulation(const Params& p, const std::string& deck, const RunOptions& o) {

@@ -63,8 +63,7 @@ class Simulation {
     law_ = ContactLaw{p.contact.k_n, p.contact.eta_n, p.contact.k_t, p.contact.eta_t, p.contact.mu};
     iopt_ = run_.integrator();
     list_.skin = run_.skin;
-    list_.shares = uses_shares(kernel_);
-    list_.slots = !list_.shares;
+    shape_list();
     cells_.setup(box_.L, run_.cutoff);
   }
 
@@ -162,12 +161,10 @@ class Simulation {
       throw std::invalid_argument("sheardem: force kernel 'newton' runs on host backends only (this one: " +
                                   std::string(ExecSpace::name()) + "); use 'gather'");
     kernel_ = k;
-    list_.shares = uses_shares(k);
-    list_.slots = !list_.shares;  // (a test comparing the shapes sets both before the build)
+    shape_list();
     if (list_valid_) rebuild();
   }
   ForceKernel force_kernel() const { return kernel_; }
-  static bool uses_shares(ForceKernel k) { return k == ForceKernel::gather; }
 
   // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
   void set_profile(StageTimes* t) { profile_ = t; }
@@ -243,6 +240,13 @@ class Simulation {
     throw SimulationError("sheardem: " + what + " at step " + std::to_string(step_) + " (strain " +
                           std::to_string(strain_) + "); the run stops. Try a smaller run.dt (now " +
                           std::to_string(p_.run.dt) + ", stability bound " + std::to_string(p_.run.dt_max) + ")");
+  }
+
+  // What the list builds for the kernel's shape: gather the share slots, newton the flat owner
+  // slots (a test comparing the shapes sets both before the build).
+  void shape_list() {
+    list_.shares = kernel_ == ForceKernel::gather;
+    list_.slots = !list_.shares;
   }
 
   Params p_;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -106,11 +107,7 @@ Golden golden_run(ForceKernel kernel) {
 // arithmetic as written, the refactors of #13 and the branch-free law of #15 moved no bit.
 // The newton kernel has its own summation order (and its stripes: recorded again when they became
 // a multiple of 4).
-#ifdef SHEARDEM_EXACT_ARITHMETIC
-constexpr bool kPinned = true;
-#else
-constexpr bool kPinned = false;  // the bits are the compiler's: nothing to pin (the test says so)
-#endif
+constexpr bool kPinned = SHEARDEM_EXACT_ARITHMETIC;  // off: the bits are the compiler's (skipped, saying so)
 constexpr std::uint64_t kGatherState = 0x39ed5f0d59bff0f2ull, kGatherBudgetSerial = 0xc2a2a3a041e10d2eull;
 constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0x5eb941cd4128f858ull;
 
@@ -192,6 +189,18 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   EXPECT_LE(worst_f, 1e-13 * fmax);
   EXPECT_LE(worst_t, 1e-13 * tmax);
   RecordProperty("max_force_difference_over_max_force", std::to_string(worst_f / fmax));
+}
+
+// A list built for gather (no flat owner slots) is refused by the newton kernel, not read past.
+TEST(Golden, NewtonKernelRefusesAListWithoutSlots) {
+  const Params p = test::deck("[system]\nn_particles = 400\nphi = 0.84\nrelax_steps = 200\nseed = 7\n");
+  Simulation<Exec> sim(p);
+  sim.use_force_kernel(ForceKernel::gather);
+  sim.initialize();
+  ASSERT_GE(sim.neighbors().stripes, 2);
+  EXPECT_THROW(compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions::forces_only(),
+                              ForceKernel::newton),
+               std::logic_error);
 }
 
 // A box of fewer than 4 cell rows has no stripes: the newton kernel gathers, with share slots.
