@@ -2,8 +2,9 @@
 //   kick   c += dt/2 F/m  (SLLOD: c_x -= dt/2 rate c_y),  w += dt/2 T/I
 //   drift  r += c dt, then the affine shift x += dgamma * y (dgamma = rate dt), then wrap
 // The drift also accumulates the nonaffine displacement since the last rebuild and returns
-// max |dr|^2, the one number the host reads each step (the rebuild check). The first kick and
-// the drift run as one kernel (kick_drift); the second kick alone.
+// max |dr|^2 (the rebuild check) and the largest move of this step (the near slots' check,
+// kernels/neighbor_list.hpp), the two numbers the host reads each step. The first kick and the
+// drift run as one kernel (kick_drift); the second kick alone.
 #pragma once
 #include "system/system.hpp"
 
@@ -57,10 +58,15 @@ void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt) {
       });
 }
 
+// What a drift tells the host: over particles, the largest |dr|^2 (nonaffine displacement since
+// the last rebuild) and the largest |c dt|^2 (this step's nonaffine move). A NaN shows as 1e300.
+struct DriftMaxima {
+  double dr2 = 0.0, step2 = 0.0;
+};
+
 // The first half kick and the drift, fused (one pass: each particle's kick then its move).
-// Returns max |dr|^2 over particles (nonaffine displacement since the last rebuild).
 template <class ExecSpace>
-double kick_drift(const System<ExecSpace>& sys, const Box& box_after, const IntegratorOptions& opt) {
+DriftMaxima kick_drift(const System<ExecSpace>& sys, const Box& box_after, const IntegratorOptions& opt) {
   auto x = sys.x;
   auto y = sys.y;
   auto drx = sys.drx;
@@ -68,10 +74,10 @@ double kick_drift(const System<ExecSpace>& sys, const Box& box_after, const Inte
   const HalfKick<ExecSpace> k(sys, opt);
   const double dt = opt.dt, dgamma = opt.dgamma;
   const Box b = box_after;
-  double max_dr2 = 0.0;
+  DriftMaxima m;
   Kokkos::parallel_reduce(
       "sheardem::Integrate::kick_drift", Kokkos::RangePolicy<ExecSpace>(0, sys.n),
-      KOKKOS_LAMBDA(const int i, double& local_max) {
+      KOKKOS_LAMBDA(const int i, double& local_max, double& local_step) {
         double cx, cy;
         k(i, cx, cy);
         const double ddx = cx * dt, ddy = cy * dt;
@@ -83,13 +89,14 @@ double kick_drift(const System<ExecSpace>& sys, const Box& box_after, const Inte
         const double rx = drx(i) + ddx, ry = dry(i) + ddy;
         drx(i) = rx;
         dry(i) = ry;
-        const double r2 = rx * rx + ry * ry;
+        const double r2 = rx * rx + ry * ry, s2 = ddx * ddx + ddy * ddy;
         // a NaN never compares greater: make it visible to the host check
-        const double v = (r2 == r2) ? r2 : 1e300;
+        const double v = (r2 == r2) ? r2 : 1e300, u = (s2 == s2) ? s2 : 1e300;
         if (v > local_max) local_max = v;
+        if (u > local_step) local_step = u;
       },
-      Kokkos::Max<double>(max_dr2));
-  return max_dr2;
+      Kokkos::Max<double>(m.dr2), Kokkos::Max<double>(m.step2));
+  return m;
 }
 
 }  // namespace sheardem

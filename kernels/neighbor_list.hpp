@@ -12,6 +12,7 @@
 // Capacity per row is fixed; an overflow is detected by a reduction and the build is retried with
 // a larger capacity, so no pair is ever dropped; a capacity far above the longest row shrinks.
 #pragma once
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -47,7 +48,14 @@ struct NeighborList {
   // The owner slots flat, in stripe order (particle stripe_order(p) owns slots
   // [owned_begin(p), owned_begin(p + 1))): slot t is row slot_i(t)'s slot k = slot_q(t) - i capacity,
   // partner slot_j(t). The host's vector kernel walks them (kernels/forces.hpp).
+  // After a build they are all the owner slots (near_margin infinite). select_near keeps only the
+  // *near* ones, in the same order: the pair's gap |r_ij| - r_i - r_j below near_margin, or its
+  // spring not zero. A slot left out is apart with no spring, where the law gives exact zeros
+  // (physics/contact_law.hpp), so leaving it out changes no bit of any sum (a sum that starts at
+  // +0 and adds a +-0 is unchanged); the caller selects again before any pair left out can have
+  // closed its gap (stages/simulation.hpp: the travel since the selection).
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
+  double near_margin = std::numeric_limits<double>::infinity();
   // What the law leaves for the sums, one block of slot_block particles at a time: stripe pair h
   // (stripes 2h and 2h + 1, never at once) has rows [h block_slots, (h + 1) block_slots) of
   // slot_out(row, slot::fx) ... (one column per value, contiguous: LayoutLeft), so the scratch
@@ -117,10 +125,35 @@ struct NeighborList {
     Kokkos::parallel_for(
         "sheardem::Neighbor::stripes", Kokkos::RangePolicy<ExecSpace>(0, S + 1),
         KOKKOS_LAMBDA(const int s) { off(s) = cell_off((s * nc / S) * nc); });
-    flatten_owned_slots();
+    flatten_owned_slots(NearSlot{});
   }
 
-  void flatten_owned_slots() {
+  // Which owner slots the flat slots hold: all (margin infinite), or the near ones (above).
+  struct NearSlot {
+    typename System<ExecSpace>::template view<double*> x, y, d;
+    Kokkos::View<double**, memory_space> sx, sy;
+    Box box;
+    double margin = std::numeric_limits<double>::infinity();
+    KOKKOS_INLINE_FUNCTION bool operator()(int i, int k, int j) const {
+      if (!(margin < std::numeric_limits<double>::infinity())) return true;
+      if (sx(i, k) != 0.0 || sy(i, k) != 0.0) return true;
+      double dx = x(i) - x(j), dy = y(i) - y(j);
+      box.minimum_image(dx, dy);
+      const double reach = 0.5 * (d(i) + d(j)) + margin;
+      return dx * dx + dy * dy < reach * reach;
+    }
+  };
+
+  // Keep, of the owner slots, the near ones (after the springs are in their slots: a slot with a
+  // spring is always kept). Only for the newton kernel's flat slots (`slots` and stripes).
+  void select_near(const System<ExecSpace>& sys, const Box& box, double margin) {
+    if (stripes < 2 || !slots) return;
+    flatten_owned_slots(NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin});
+  }
+
+  // (public: CUDA's extended lambdas may not sit in private member functions)
+  void flatten_owned_slots(const NearSlot& near) {
+    near_margin = near.margin;
     const int n = int(stripe_order.extent(0));
     auto order = stripe_order;
     auto count_ = count;
@@ -133,7 +166,9 @@ struct NeighborList {
         "sheardem::Neighbor::owned_scan", Kokkos::RangePolicy<ExecSpace>(0, n + 1),
         KOKKOS_LAMBDA(const int p, int& sum, const bool final) {
           if (final) begin(p) = sum;
-          if (p < n) sum += count_(order(p)) - first(order(p));
+          if (p == n) return;
+          const int i = order(p);
+          for (int k = first(i); k < count_(i); ++k) sum += near(i, k, nb(i, k)) ? 1 : 0;
         });
     int total = 0;
     Kokkos::deep_copy(total, Kokkos::subview(begin, n));
@@ -156,10 +191,12 @@ struct NeighborList {
         "sheardem::Neighbor::owned_fill", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int p) {
           const int i = order(p);
           int t = begin(p);
-          for (int k = first(i); k < count_(i); ++k, ++t) {
+          for (int k = first(i); k < count_(i); ++k) {
+            if (!near(i, k, nb(i, k))) continue;
             si(t) = i;
             sj(t) = nb(i, k);
             sq(t) = i * cap + k;
+            ++t;
           }
         });
   }

@@ -64,7 +64,7 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
     }
   };
   advance(opt.warm);
-  const std::int64_t rebuilds0 = sim.rebuilds();
+  const std::int64_t rebuilds0 = sim.rebuilds(), selections0 = sim.near_selections();
   ExecSpace().fence();
   auto t0 = Clock::now();
   advance(opt.steps);
@@ -72,6 +72,7 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
   r.seconds = since(t0);
   r.steps = opt.steps;
   r.rebuilds = sim.rebuilds() - rebuilds0;
+  r.near_selections = sim.near_selections() - selections0;
   r.particle_steps_per_s = double(r.n) * double(r.steps) / r.seconds;
   sim.set_profile(&r.stages);
   advance(opt.steps);
@@ -83,6 +84,12 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
     for (std::size_t i = 0; i < cnt.extent(0); ++i) slots += cnt(i);
     r.neighbors_per_particle = slots / double(r.n);
     sim.step(true);
+    const auto& l = sim.neighbors();
+    if (l.slots && l.stripes >= 2) {
+      int held = 0;
+      Kokkos::deep_copy(held, Kokkos::subview(l.owned_begin, l.owned_begin.extent(0) - 1));
+      r.near_per_particle = double(held) / double(r.n);
+    }
     const Totals t = sim.record();
     r.contacts_per_particle = 2.0 * t.contacts / double(r.n);
   }
@@ -132,11 +139,12 @@ std::string json_row(const BenchRow& r) {
       "{{\"n\": {}, \"backend\": \"{}\", \"threads\": {}, \"steps\": {}, \"seconds\": {:.6g}, "
       "\"particle_steps_per_s\": {:.6g}, \"rebuilds\": {}, \"ns_per_particle_step\": {{\"integrate\": {:.4g}, "
       "\"binning\": {:.4g}, \"neighbors\": {:.4g}, \"history\": {:.4g}, \"forces\": {:.4g}, \"total_fenced\": {:.4g}}}, "
-      "\"neighbors_per_particle\": {:.4g}, \"contacts_per_particle\": {:.4g}, \"bytes_per_particle\": {:.5g}, "
+      "\"neighbors_per_particle\": {:.4g}, \"near_owner_slots_per_particle\": {:.4g}, \"near_selections\": {}, "
+      "\"contacts_per_particle\": {:.4g}, \"bytes_per_particle\": {:.5g}, "
       "\"spectrum_ms_per_sample\": {:.5g}, \"snapshot_ms\": {:.5g}, \"checkpoint_ms\": {:.5g}}}",
       r.n, r.backend, r.threads, r.steps, r.seconds, r.particle_steps_per_s, r.rebuilds, s.integrate / ps,
       s.binning / ps, s.neighbors / ps, s.history / ps, s.forces / ps, s.total() / ps, r.neighbors_per_particle,
-      r.contacts_per_particle, r.bytes_per_particle, r.spectrum_ms, r.snapshot_ms, r.checkpoint_ms);
+      r.near_per_particle, r.near_selections, r.contacts_per_particle, r.bytes_per_particle, r.spectrum_ms, r.snapshot_ms, r.checkpoint_ms);
 }
 
 }  // namespace
@@ -155,8 +163,8 @@ int run_bench(const std::string& deck_path, const std::vector<std::string>& over
       fmt::print("{}", banner);
       fmt::print("scene: {} phi = {} rate = {} dt = {} skin = {} | warm {} steps, timed {} steps (+{} with stage timers)\n",
                  deck_path, p.system.phi, p.shear.rate, p.run.dt, p.run.skin, opt.warm, opt.steps, opt.steps);
-      fmt::print("{:>8} {:>7} {:>12} {:>9} | ns/particle-step: {:>6} {:>6} {:>6} {:>6} {:>6} | {:>5} {:>5} {:>6} | {:>9} {:>8} {:>8}\n",
-                 "N", "threads", "p-steps/s", "rebuilds", "integ", "bin", "list", "hist", "force", "nbr/p", "Z",
+      fmt::print("{:>8} {:>7} {:>12} {:>9} {:>5} | ns/particle-step: {:>6} {:>6} {:>6} {:>6} {:>6} | {:>5} {:>6} {:>5} {:>6} | {:>9} {:>8} {:>8}\n",
+                 "N", "threads", "p-steps/s", "rebuilds", "sel", "integ", "bin", "list", "hist", "force", "nbr/p", "near/p", "Z",
                  "B/p", "spec ms", "snap ms", "ckpt ms");
     }
     if (!opt.lammps_dir.empty()) {
@@ -168,10 +176,10 @@ int run_bench(const std::string& deck_path, const std::vector<std::string>& over
     }
     const BenchRow r = bench_dispatch(p, deck, opt);
     const double ps = double(r.n) * double(r.steps) * 1e-9;
-    fmt::print("{:>8} {:>7} {:>12.4g} {:>9} | ns/particle-step: {:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} | {:>5.2f} {:>5.2f} {:>6.0f} | {:>9.2f} {:>8.1f} {:>8.1f}\n",
-               r.n, r.threads, r.particle_steps_per_s, r.rebuilds, r.stages.integrate / ps, r.stages.binning / ps,
+    fmt::print("{:>8} {:>7} {:>12.4g} {:>9} {:>5} | ns/particle-step: {:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} | {:>5.2f} {:>6.2f} {:>5.2f} {:>6.0f} | {:>9.2f} {:>8.1f} {:>8.1f}\n",
+               r.n, r.threads, r.particle_steps_per_s, r.rebuilds, r.near_selections, r.stages.integrate / ps, r.stages.binning / ps,
                r.stages.neighbors / ps, r.stages.history / ps, r.stages.forces / ps, r.neighbors_per_particle,
-               r.contacts_per_particle, r.bytes_per_particle, r.spectrum_ms, r.snapshot_ms, r.checkpoint_ms);
+               r.near_per_particle, r.contacts_per_particle, r.bytes_per_particle, r.spectrum_ms, r.snapshot_ms, r.checkpoint_ms);
     std::fflush(stdout);
     rows.push_back(r);
   }

@@ -30,6 +30,8 @@ struct BenchRow {
   double particle_steps_per_s = 0;
   StageTimes stages;                  // the same number of steps again, fenced per stage
   double neighbors_per_particle = 0;  // full-list slots / N
+  double near_per_particle = -1;      // the newton kernel's near owner slots / N (-1: not that kernel)
+  std::int64_t near_selections = 0;   // near-slot selections in the timed steps
   double contacts_per_particle = 0;   // Z = 2 contacts / N
   double bytes_per_particle = 0;      // device memory of System, lists, history, cells / N
   double spectrum_ms = -1;            // per sample (-1: not timed)

@@ -3,6 +3,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -107,14 +108,15 @@ class Simulation {
     const double dgamma = run_.dgamma;
     Lap<ExecSpace> lap(profile_);                       // (bench only: stage times)
     box_.advance(dgamma);                               // Lees-Edwards offset at t + dt
-    const double max_dr2 = kick_drift(sys_, box_, iopt_);  // c(t + dt/2), r(t + dt); the one value read back
-    if (!(max_dr2 < 1e299)) fail("a position or velocity is not finite");
+    const DriftMaxima moved = kick_drift(sys_, box_, iopt_);  // c(t + dt/2), r(t + dt); the values read back
+    if (!(moved.dr2 < 1e299)) fail("a position or velocity is not finite");
     lap(&StageTimes::integrate);
     dgamma_since_rebuild_ += dgamma;
-    if (force_rebuild_ || 2.0 * std::sqrt(max_dr2) + dgamma_since_rebuild_ * run_.cutoff > run_.skin) {
+    if (force_rebuild_ || 2.0 * std::sqrt(moved.dr2) + dgamma_since_rebuild_ * run_.cutoff > run_.skin) {
       rebuild();                                        // (charges its own stages)
       lap.reset();
     }
+    if (keep_near_slots(moved)) lap.reset();
     compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies
                    ForceOptions::step(run_.dt, dgamma, run_.energy_budget, tally_instant), kernel_);
     lap(&StageTimes::forces);
@@ -146,6 +148,7 @@ class Simulation {
     Kokkos::deep_copy(sys_.drx, 0.0);
     Kokkos::deep_copy(sys_.dry, 0.0);
     dgamma_since_rebuild_ = 0.0;
+    near_travel_ = kNever;  // the build holds every owner slot: select at the next step
     force_rebuild_ = false;
     list_valid_ = true;
     ++rebuilds_;
@@ -165,6 +168,18 @@ class Simulation {
     if (list_valid_) rebuild();
   }
   ForceKernel force_kernel() const { return kernel_; }
+
+  // The near slots' margin (kernels/neighbor_list.hpp; newton kernel): by default set at each
+  // selection to kNearSteps times that step's travel bound (so a selection every ~kNearSteps
+  // steps, whatever the rate); a test may fix it. Any margin gives the same bits (a test: 0
+  // selects every step, infinity never).
+  void fix_near_margin(double m) {
+    if (!(m >= 0.0)) throw std::invalid_argument("sheardem: near margin must be >= 0 (got " + std::to_string(m) + ")");
+    near_fixed_ = m;
+    near_travel_ = kNever;
+  }
+  double near_margin() const { return list_.near_margin; }
+  std::int64_t near_selections() const { return near_selections_; }
 
   // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
   void set_profile(StageTimes* t) { profile_ = t; }
@@ -236,6 +251,28 @@ class Simulation {
     return it;
   }
 
+  // The newton kernel's flat slots hold the near ones only (neighbor_list.hpp). A pair left out
+  // had a gap >= margin at the selection; since then its gap shrank by at most twice the sum of
+  // the steps' largest moves plus the shear's dgamma |dy| <= dgamma cutoff per step. Selected
+  // again (after this step's drift, before its forces) once that bound reaches the margin, so no
+  // pair left out can touch.
+  // Returns whether it selected (charged to the list's stage).
+  bool keep_near_slots(const DriftMaxima& moved) {
+    if (!list_.slots || list_.stripes < 2) return false;
+    const double travel = 2.0 * std::sqrt(moved.step2) + run_.dgamma * run_.cutoff;
+    near_travel_ += travel;
+    if (near_travel_ < list_.near_margin) return false;
+    Lap<ExecSpace> lap(profile_);
+    // (between a floor, so that a still system does not select at every step, and the skin)
+    const double ahead = kNearSteps * travel, floor = 1e-3 * run_.skin;
+    const double adaptive = ahead < floor ? floor : ahead < run_.skin ? ahead : run_.skin;
+    list_.select_near(sys_, box_, near_fixed_ >= 0.0 ? near_fixed_ : adaptive);
+    lap(&StageTimes::neighbors);
+    near_travel_ = 0.0;
+    ++near_selections_;
+    return true;
+  }
+
   [[noreturn]] void fail(const std::string& what) const {
     throw SimulationError("sheardem: " + what + " at step " + std::to_string(step_) + " (strain " +
                           std::to_string(strain_) + "); the run stops. Try a smaller run.dt (now " +
@@ -261,6 +298,11 @@ class Simulation {
   EnergyBudget energy_;
   Rng rng_{1};  // the run's generator (initial state today); checkpointed
   double dgamma_since_rebuild_ = 0.0;
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  static constexpr double kNearSteps = 100.0;  // (measured: docs/performance.md)
+  double near_fixed_ = -1.0;                   // a fixed margin (tests); < 0: kNearSteps steps' travel
+  double near_travel_ = kNever;                // the near slots' bound since their selection
+  std::int64_t near_selections_ = 0;
   double strain_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0, relax_steps_done_ = 0;
   bool force_rebuild_ = false, list_valid_ = false, history_loaded_ = false;

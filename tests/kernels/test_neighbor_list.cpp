@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "stages/simulation.hpp"
 #include "support/fixtures.hpp"
@@ -78,3 +79,44 @@ TEST(NeighborList, GrowsWhenARowOverflows) {
   EXPECT_GT(most, 2);
 }
 }  // namespace
+
+// The newton kernel's near slots (neighbor_list.hpp) leave out pairs apart by more than the margin
+// and are selected again once the travel bound, twice the largest move per step plus the shear's,
+// reaches the margin. The hardest case for the bound: two disks coming head-on at equal speed,
+// everything else at rest, no shear. Their gap at a selection lies between the margin and twice it,
+// so a bound of one move per step would miss their contact for steps (they would pass into each
+// other with no force); the run must be the one of an infinite margin (every owner slot) bit for bit.
+TEST(NearSlots, AHeadOnPairIsSelectedInTime) {
+  if (default_force_kernel<Exec>() != ForceKernel::newton) GTEST_SKIP() << "near slots are the newton kernel's (host)";
+  const Params p = test::deck(
+      "[system]\nn_particles = 64\nphi = 0.05\ndiameter_ratio = 1\nrelax_steps = 0\n[shear]\nrate = 0\n"
+      "[run]\ndt = 0.05\nsteps = 600\nskin = 0.6\nreorder_every = 0\n");
+  const double L = p.system.box_length, spacing = L / 8.0, v = 0.03, gap0 = 0.29, margin = 0.15;
+  auto run = [&](double near_margin) {
+    Simulation<Exec> sim(p);
+    sim.fix_near_margin(near_margin);
+    Rng rng(1);
+    HostParticles h = random_configuration(64, p.system.d_small, p.system.d_large, L, rng);
+    for (int i = 0; i < 64; ++i) {  // a lattice at rest, far apart
+      h.x[i] = spacing * (0.5 + i % 8);
+      h.y[i] = spacing * (0.5 + i / 8);
+      h.vx[i] = h.vy[i] = h.omega[i] = 0.0;
+    }
+    h.x[1] = h.x[0] + h.diameter[0] + gap0;  // the pair: 0 to the right, 1 to the left
+    h.vx[0] = v;
+    h.vx[1] = -v;
+    sim.set_particles(h);
+    sim.begin_shear();
+    for (int s = 0; s < 600; ++s) sim.step();
+    if (near_margin < 1.0) {
+      EXPECT_GT(sim.near_selections(), 2);
+    }
+    return test::host_particles(sim);
+  };
+  const HostParticles all = run(std::numeric_limits<double>::infinity()), near = run(margin);
+  ASSERT_LT(all.vx[0], 0.0) << "the pair did not collide";  // (bounced: a restitution below 1)
+  for (int i = 0; i < 64; ++i) {
+    EXPECT_EQ(near.x[i], all.x[i]) << "disk " << i;
+    EXPECT_EQ(near.vx[i], all.vx[i]) << "disk " << i;
+  }
+}

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <utility>
 #include <stdexcept>
 #include <tuple>
 #include <vector>
@@ -78,18 +80,37 @@ struct Golden {
   std::uint64_t state, budget;
 };
 
-Golden golden_run(ForceKernel kernel) {
+// The owner slots the newton kernel's flat slots hold now, and all the list's owner slots.
+std::pair<long, long> near_and_owned(Simulation<Exec>& sim) {
+  auto& l = sim.neighbors();
+  auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), l.count);
+  auto first = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), l.first_owned);
+  auto begin = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), l.owned_begin);
+  long owned = 0;
+  for (std::size_t i = 0; i < count.extent(0); ++i) owned += count(i) - first(i);
+  return {long(begin(begin.extent(0) - 1)), owned};
+}
+
+// near_margin < 0: the run's own (adaptive) margin of the near slots; else that margin fixed.
+Golden golden_run(ForceKernel kernel, double near_margin = -1.0, std::int64_t* selections = nullptr,
+                  long* fewest_near = nullptr) {
   const Params p = test::deck(
       "[system]\nn_particles = 400\nphi = 0.84\nrelax_steps = 600\nseed = 7\n[shear]\nrate = 2.5e-3\n"
       "[run]\ndt = 0.02\nreorder_every = 2\n");
   Simulation<Exec> sim(p);
   sim.use_force_kernel(kernel);
+  if (near_margin >= 0.0) sim.fix_near_margin(near_margin);
   sim.initialize();
   for (int s = 1; s <= 1500; ++s) {
     sim.step(s % 100 == 0);
     if (s % 100 == 0) (void)sim.record();  // the budget is flushed as a run's output steps do
+    if (fewest_near && kernel == ForceKernel::newton) {
+      const auto [near, owned] = near_and_owned(sim);
+      if (near < owned && (*fewest_near < 0 || near < *fewest_near)) *fewest_near = near;
+    }
   }
   EXPECT_GT(sim.rebuilds(), 3);  // rebuilds, reorderings and history restores are on the way
+  if (selections) *selections = sim.near_selections();
   return {digest(sim), budget_digest(sim)};
 }
 
@@ -130,6 +151,36 @@ TEST(Golden, GatherKernelTrajectoryUnchanged) {
 TEST(Golden, NewtonKernelTrajectoryUnchanged) {
   if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
   expect_golden(ForceKernel::newton, kNewtonState, kNewtonBudgetSerial);
+}
+
+// The near slots leave out only pairs apart with no spring, whose terms are exact zeros, and are
+// selected again before any of them can touch: every margin gives the newton digests. 0 selects
+// at every step (from the positions of that step); 2e-3 d every few steps, so that the travel
+// bound is what keeps a closing pair in (a bound too small by the shear's term or a factor 2
+// misses contacts here and changes the bits); infinity keeps every owner slot.
+TEST(Golden, NearSlotsChangeNoBit) {
+  if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
+  for (const double margin : {0.0, 2e-3, std::numeric_limits<double>::infinity()}) {
+    std::int64_t selections = 0;
+    long fewest = -1;
+    const Golden got = golden_run(ForceKernel::newton, margin, &selections, &fewest);
+    EXPECT_EQ(got.state, kNewtonState) << std::hex << "margin " << margin << ": state digest 0x" << got.state;
+    if (std::string(SHEARDEM_TEST_BACKEND) == "Serial") {
+      EXPECT_EQ(got.budget, kNewtonBudgetSerial) << std::hex << "margin " << margin << ": budget 0x" << got.budget;
+    }
+    if (margin == 0.0) {
+      EXPECT_GE(selections, 1500);
+    }
+    if (margin == 2e-3) {
+      EXPECT_GT(selections, 20);
+      EXPECT_LT(selections, 750);  // the bound, not every step, decides
+    }
+    if (margin < 1.0) {
+      EXPECT_GT(fewest, 0) << "the near slots left no slot out";
+    } else {
+      EXPECT_EQ(fewest, -1) << "an infinite margin left a slot out";
+    }
+  }
 }
 
 template <class V>
