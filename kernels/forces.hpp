@@ -238,8 +238,9 @@ struct NewtonStripes {
   typename sys_t::template view<double*> fx, fy, tq;
   typename sys_t::template view<double**> cum, ins;
   Kokkos::View<int*, typename ExecSpace::memory_space> order, offset, begin;
-  const double *x, *y, *vx, *vy, *w, *d;  // the state
+  const double *x, *y, *vx, *vy, *w;  // the state
   const int *si, *sj, *sq;                // the flat owner slots
+  const double *sri, *srj;                // and their radii
   double *lsx, *lsy;                      // the springs, in their rows
   double* out[slot::count];               // the slot scratch, one column per value
   Box box;
@@ -251,21 +252,25 @@ struct NewtonStripes {
                 const ForceOptions& opt, int c)
       : fx(sys.fx), fy(sys.fy), tq(sys.torque), cum(sys.cumulative), ins(sys.instant), order(l.stripe_order),
         offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
-        vy(sys.vy.data()), w(sys.omega.data()), d(sys.diameter.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
-        sq(l.slot_q.data()), lsx(l.spring_x.data()), lsy(l.spring_y.data()), box(b), law(cl), dt(opt.dt),
+        vy(sys.vy.data()), w(sys.omega.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
+        sq(l.slot_q.data()), sri(l.slot_ri.data()), srj(l.slot_rj.data()), lsx(l.spring_x.data()), lsy(l.spring_y.data()), box(b), law(cl), dt(opt.dt),
         dgamma(opt.dgamma), colour(c), block_slots(l.block_slots) {
     for (int v = 0; v < slot::count; ++v) out[v] = &l.slot_out(0, v);
   }
 
-  // stripe 2 h + colour, a block of slot_block particles at a time, in its rows of the scratch
+  // stripe 2 h + colour, a block at a time (the particles whose slots begin within slot_block
+  // slots of the block's first: long vector loops, few scalar remainders), in its scratch rows
   void operator()(const int h) const {
     const int s = 2 * h + colour;
     const int p0 = offset(s), p1 = offset(s + 1);
-    for (int pb = p0; pb < p1; pb += NeighborList<ExecSpace>::slot_block) {
-      const int pe = pb + NeighborList<ExecSpace>::slot_block < p1 ? pb + NeighborList<ExecSpace>::slot_block : p1;
-      const int row0 = h * block_slots;  // slot begin(pb) + r's values in scratch row row0 + r
+    const int row0 = h * block_slots;  // slot begin(pb) + r's values in scratch row row0 + r
+    for (int pb = p0; pb < p1;) {
+      const int limit = begin(pb) + NeighborList<ExecSpace>::slot_block;
+      int pe = pb + 1;
+      while (pe < p1 && begin(pe) < limit) ++pe;
       evaluate(begin(pb), begin(pe), row0);
       sum(pb, pe, row0);
+      pb = pe;
     }
   }
 
@@ -283,7 +288,7 @@ struct NewtonStripes {
   void evaluate(const int t0, const int t1, const int row0) const {
     // locals, so that the loop's stores cannot be taken to change them
     const double *__restrict x_ = x, *__restrict y_ = y, *__restrict vx_ = vx, *__restrict vy_ = vy;
-    const double *__restrict w_ = w, *__restrict d_ = d;
+    const double *__restrict w_ = w, *__restrict ri_ = sri, *__restrict rj_ = srj;
     const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
     const double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
     double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
@@ -300,8 +305,8 @@ struct NewtonStripes {
       const int i = si_[t], j = sj_[t], q = sq_[t];
       ContactInput in;
       separation(x_, y_, i, j, b, in.dx, in.dy);
-      in.ri = 0.5 * d_[i];
-      in.rj = 0.5 * d_[j];
+      in.ri = ri_[t];  // (0.5 d_i, 0.5 d_j: neighbor_list.hpp)
+      in.rj = rj_[t];
       in.sx = lsx_[q];
       in.sy = lsy_[q];
       in.dvx = (vx_[i] - vx_[j]) + b.rate * in.dy;

@@ -55,14 +55,15 @@ struct NeighborList {
   // +0 and adds a +-0 is unchanged); the caller selects again before any pair left out can have
   // closed its gap (stages/simulation.hpp: the travel since the selection).
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
+  Kokkos::View<double*, memory_space> slot_ri, slot_rj;  // the pair's radii (read in one stream, not gathered)
   double near_margin = std::numeric_limits<double>::infinity();
-  // What the law leaves for the sums, one block of slot_block particles at a time: stripe pair h
+  // What the law leaves for the sums, one block of about slot_block slots at a time: stripe pair h
   // (stripes 2h and 2h + 1, never at once) has rows [h block_slots, (h + 1) block_slots) of
   // slot_out(row, slot::fx) ... (one column per value, contiguous: LayoutLeft), so the scratch
-  // in use (~17 kB per block) stays in the L1 cache and does not grow with N. Only for the newton
+  // in use (~25 kB per block) stays in the L1 cache and does not grow with N. Only for the newton
   // kernel (`slots`).
-  static constexpr int slot_block = 64;
-  int block_slots = 0;  // slot_block * capacity: room for the owner slots of any block
+  static constexpr int slot_block = 256;
+  int block_slots = 0;  // slot_block + capacity: room for the owner slots of any block
   Kokkos::View<double**, Kokkos::LayoutLeft, memory_space> slot_out;
 
   void allocate(int n) {
@@ -98,7 +99,7 @@ struct NeighborList {
     sort_rows(n);
     if (link_halves(n) != 0)
       throw std::logic_error("sheardem: the neighbour list is not symmetric (a pair is in one row only)");
-    make_stripes(cells);
+    make_stripes(sys, cells);
   }
 
   // Cut the nc cell rows into an even number of stripes (a multiple of 4 from 8 rows) of >= 2 rows (stripe s: rows
@@ -112,7 +113,7 @@ struct NeighborList {
   bool with_shares() const { return shares || stripes < 2; }
 
   // (stripes: counted by build before the rows were filled, for with_shares())
-  void make_stripes(const CellList<ExecSpace>& cells) {
+  void make_stripes(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells) {
     const int nc = cells.nc;
     if (stripes < 2 || !slots) return;
     if (stripe_order.extent(0) != cells.particles.extent(0))
@@ -125,7 +126,7 @@ struct NeighborList {
     Kokkos::parallel_for(
         "sheardem::Neighbor::stripes", Kokkos::RangePolicy<ExecSpace>(0, S + 1),
         KOKKOS_LAMBDA(const int s) { off(s) = cell_off((s * nc / S) * nc); });
-    flatten_owned_slots(NearSlot{});
+    flatten_owned_slots(sys, NearSlot{});
   }
 
   // Which owner slots the flat slots hold: all (margin infinite), or the near ones (above).
@@ -148,11 +149,11 @@ struct NeighborList {
   // spring is always kept). Only for the newton kernel's flat slots (`slots` and stripes).
   void select_near(const System<ExecSpace>& sys, const Box& box, double margin) {
     if (stripes < 2 || !slots) return;
-    flatten_owned_slots(NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin});
+    flatten_owned_slots(sys, NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin});
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)
-  void flatten_owned_slots(const NearSlot& near) {
+  void flatten_owned_slots(const System<ExecSpace>& sys, const NearSlot& near) {
     near_margin = near.margin;
     const int n = int(stripe_order.extent(0));
     auto order = stripe_order;
@@ -175,17 +176,23 @@ struct NeighborList {
     if (slot_i.extent(0) < std::size_t(total)) {
       const int m = total + total / 8;  // room to grow a little before the next reallocation
       auto make = [m](const char* label) { return Kokkos::View<int*, memory_space>(std::string(label), m); };
+      auto make_real = [m](const char* label) { return Kokkos::View<double*, memory_space>(std::string(label), m); };
       slot_i = make("sheardem::Neighbor::slot_i");
       slot_j = make("sheardem::Neighbor::slot_j");
       slot_q = make("sheardem::Neighbor::slot_q");
+      slot_ri = make_real("sheardem::Neighbor::slot_ri");
+      slot_rj = make_real("sheardem::Neighbor::slot_rj");
     }
-    block_slots = slot_block * capacity;
+    block_slots = slot_block + capacity;
     const std::size_t rows = std::size_t(stripes / 2) * std::size_t(block_slots);
     if (slot_out.extent(0) < rows)
       slot_out = Kokkos::View<double**, Kokkos::LayoutLeft, memory_space>("sheardem::Neighbor::slot_out", rows, slot::count);
     auto si = slot_i;
     auto sj = slot_j;
     auto sq = slot_q;
+    auto ri = slot_ri;
+    auto rj = slot_rj;
+    auto d = sys.diameter;
     const int cap = capacity;
     Kokkos::parallel_for(
         "sheardem::Neighbor::owned_fill", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int p) {
@@ -196,6 +203,8 @@ struct NeighborList {
             si(t) = i;
             sj(t) = nb(i, k);
             sq(t) = i * cap + k;
+            ri(t) = 0.5 * d(i);
+            rj(t) = 0.5 * d(nb(i, k));
             ++t;
           }
         });

@@ -41,7 +41,7 @@ double device_bytes(Simulation<ExecSpace>& sim) {
   for_each_field([&](auto f) { bytes += view_bytes(decltype(f)::of(s)); });
   return bytes +
          view_bytes(l.count, l.first_owned, l.neighbors, l.reverse, l.spring_x, l.spring_y, l.pair_fx, l.pair_fy, l.pair_tj,
-                    l.stripe_order, l.stripe_offset, l.owned_begin, l.slot_i, l.slot_j, l.slot_q, l.slot_out) +
+                    l.stripe_order, l.stripe_offset, l.owned_begin, l.slot_i, l.slot_j, l.slot_q, l.slot_ri, l.slot_rj, l.slot_out) +
          view_bytes(h.count, h.partner, h.sx, h.sy);
 }
 
