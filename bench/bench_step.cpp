@@ -79,6 +79,19 @@ void BM_Triad(benchmark::State& state) {
 }
 BENCHMARK(BM_Triad)->Arg(1 << 20)->Arg(1 << 23)->Arg(1 << 28)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+// What one parallel region costs: a kernel over n = 1 (the fork/join alone) or 8192 doubles
+// (the quick scene's N); the step launches five (kick_drift, clear, two colours, kick).
+void BM_ForkJoin(benchmark::State& state) {
+  const int n = int(state.range(0));
+  Kokkos::View<double*, Exec::memory_space> a("a", n);
+  for (auto _ : state) {
+    Kokkos::parallel_for(
+        "fork_join", Kokkos::RangePolicy<Exec>(0, n), KOKKOS_LAMBDA(const int i) { a(i) += 1.0; });
+    Exec().fence();
+  }
+}
+BENCHMARK(BM_ForkJoin)->Arg(1)->Arg(8192)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
