@@ -135,8 +135,9 @@ struct NeighborList {
     Kokkos::View<double**, memory_space> sx, sy;
     Box box;
     double margin = std::numeric_limits<double>::infinity();
+    bool all = true;  // (margin infinite; set on the host: numeric_limits is not device code)
     KOKKOS_INLINE_FUNCTION bool operator()(int i, int k, int j) const {
-      if (!(margin < std::numeric_limits<double>::infinity())) return true;
+      if (all) return true;
       if (sx(i, k) != 0.0 || sy(i, k) != 0.0) return true;
       double dx = x(i) - x(j), dy = y(i) - y(j);
       box.minimum_image(dx, dy);
@@ -149,7 +150,8 @@ struct NeighborList {
   // spring is always kept). Only for the newton kernel's flat slots (`slots` and stripes).
   void select_near(const System<ExecSpace>& sys, const Box& box, double margin) {
     if (stripes < 2 || !slots) return;
-    flatten_owned_slots(sys, NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin});
+    const bool all = !(margin < std::numeric_limits<double>::infinity());
+    flatten_owned_slots(sys, NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin, all});
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)

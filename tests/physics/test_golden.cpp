@@ -129,6 +129,9 @@ Golden golden_run(ForceKernel kernel, double near_margin = -1.0, std::int64_t* s
 // The newton kernel has its own summation order (and its stripes: recorded again when they became
 // a multiple of 4).
 constexpr bool kPinned = SHEARDEM_EXACT_ARITHMETIC;  // off: the bits are the compiler's (skipped, saying so)
+// The newton kernel is a host shape (forces.hpp; asking for it on a device throws): its tests skip there.
+constexpr bool kNewtonHere = default_force_kernel<Exec>() == ForceKernel::newton;
+constexpr const char* kNoNewton = "the newton kernel runs on host backends only";
 constexpr std::uint64_t kGatherState = 0x39ed5f0d59bff0f2ull, kGatherBudgetSerial = 0xc2a2a3a041e10d2eull;
 constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0x5eb941cd4128f858ull;
 
@@ -149,6 +152,7 @@ TEST(Golden, GatherKernelTrajectoryUnchanged) {
 }
 
 TEST(Golden, NewtonKernelTrajectoryUnchanged) {
+  if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
   expect_golden(ForceKernel::newton, kNewtonState, kNewtonBudgetSerial);
 }
@@ -159,6 +163,7 @@ TEST(Golden, NewtonKernelTrajectoryUnchanged) {
 // bound is what keeps a closing pair in (a bound too small by the shear's term or a factor 2
 // misses contacts here and changes the bits); infinity keeps every owner slot.
 TEST(Golden, NearSlotsChangeNoBit) {
+  if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   if (!kPinned) GTEST_SKIP() << "built with FMA contraction (SHEARDEM_EXACT_ARITHMETIC=OFF): no digest to compare";
   for (const double margin : {0.0, 2e-3, std::numeric_limits<double>::infinity()}) {
     std::int64_t selections = 0;
@@ -194,6 +199,7 @@ auto copy_of(const V& v) {
 // arithmetic, so the springs and the owners' tallies agree bitwise; the forces are the same
 // terms added in another order, so they agree to rounding.
 TEST(Golden, NewtonAndGatherGiveTheSameForces) {
+  if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   const Params p = test::deck(
       "[system]\nn_particles = 2000\nphi = 0.84\nrelax_steps = 600\nseed = 3\n[shear]\nrate = 2.5e-3\n"
       "[run]\ndt = 0.02\nreorder_every = 0\n");
@@ -244,6 +250,7 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
 
 // A list built for gather (no flat owner slots) is refused by the newton kernel, not read past.
 TEST(Golden, NewtonKernelRefusesAListWithoutSlots) {
+  if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   const Params p = test::deck("[system]\nn_particles = 400\nphi = 0.84\nrelax_steps = 200\nseed = 7\n");
   Simulation<Exec> sim(p);
   sim.use_force_kernel(ForceKernel::gather);
@@ -256,6 +263,7 @@ TEST(Golden, NewtonKernelRefusesAListWithoutSlots) {
 
 // A box of fewer than 4 cell rows has no stripes: the newton kernel gathers, with share slots.
 TEST(Golden, TinyBoxRunsTheGatherShape) {
+  if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   const Params p = test::deck(
       "[system]\nn_particles = 24\nphi = 0.84\nrelax_steps = 200\nseed = 5\n[shear]\nrate = 2.5e-3\n"
       "[run]\ndt = 0.02\n");
