@@ -57,6 +57,7 @@ struct NeighborList {
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
   Kokkos::View<double*, memory_space> slot_ri, slot_rj;  // the pair's radii (read in one stream, not gathered)
   double near_margin = std::numeric_limits<double>::infinity();
+  int flat_held = 0;  // the flat slots in use: owned_begin(n), read back once per flattening
   // What the law leaves for the sums, one block of about slot_block slots at a time: stripe pair h
   // (stripes 2h and 2h + 1, never at once) has rows [h block_slots, (h + 1) block_slots) of
   // slot_out(row, slot::fx) ... (one column per value, contiguous: LayoutLeft), so the scratch
@@ -111,11 +112,13 @@ struct NeighborList {
     return S >= 2 ? S : 0;
   }
   bool with_shares() const { return shares || stripes < 2; }
+  // Whether the build makes the newton kernel's flat owner slots (and select_near has them to select).
+  bool with_flat_slots() const { return slots && stripes >= 2; }
 
   // (stripes: counted by build before the rows were filled, for with_shares())
   void make_stripes(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells) {
     const int nc = cells.nc;
-    if (stripes < 2 || !slots) return;
+    if (!with_flat_slots()) return;
     if (stripe_order.extent(0) != cells.particles.extent(0))
       stripe_order = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_order", cells.particles.extent(0));
     Kokkos::deep_copy(stripe_order, cells.particles);
@@ -149,7 +152,7 @@ struct NeighborList {
   // Keep, of the owner slots, the near ones (after the springs are in their slots: a slot with a
   // spring is always kept). Only for the newton kernel's flat slots (`slots` and stripes).
   void select_near(const System<ExecSpace>& sys, const Box& box, double margin) {
-    if (stripes < 2 || !slots) return;
+    if (!with_flat_slots()) return;
     const bool all = !(margin < std::numeric_limits<double>::infinity());
     flatten_owned_slots(sys, NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin, all});
   }
@@ -175,6 +178,7 @@ struct NeighborList {
         });
     int total = 0;
     Kokkos::deep_copy(total, Kokkos::subview(begin, n));
+    flat_held = total;
     if (slot_i.extent(0) < std::size_t(total)) {
       const int m = total + total / 8;  // room to grow a little before the next reallocation
       auto make = [m](const char* label) { return Kokkos::View<int*, memory_space>(std::string(label), m); };

@@ -85,11 +85,7 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
     r.neighbors_per_particle = slots / double(r.n);
     sim.step(true);
     const auto& l = sim.neighbors();
-    if (l.slots && l.stripes >= 2) {
-      int held = 0;
-      Kokkos::deep_copy(held, Kokkos::subview(l.owned_begin, l.owned_begin.extent(0) - 1));
-      r.near_per_particle = double(held) / double(r.n);
-    }
+    if (l.with_flat_slots()) r.near_per_particle = double(l.flat_held) / double(r.n);
     const Totals t = sim.record();
     r.contacts_per_particle = 2.0 * t.contacts / double(r.n);
   }

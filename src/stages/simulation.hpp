@@ -178,7 +178,6 @@ class Simulation {
     near_fixed_ = m;
     near_travel_ = kNever;
   }
-  double near_margin() const { return list_.near_margin; }
   std::int64_t near_selections() const { return near_selections_; }
 
   // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
@@ -258,7 +257,7 @@ class Simulation {
   // pair left out can touch.
   // Returns whether it selected (charged to the list's stage).
   bool keep_near_slots(const DriftMaxima& moved) {
-    if (!list_.slots || list_.stripes < 2) return false;
+    if (!list_.with_flat_slots()) return false;
     const double travel = 2.0 * std::sqrt(moved.step2) + run_.dgamma * run_.cutoff;
     near_travel_ += travel;
     if (near_travel_ < list_.near_margin) return false;

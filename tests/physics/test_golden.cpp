@@ -88,7 +88,8 @@ std::pair<long, long> near_and_owned(Simulation<Exec>& sim) {
   auto begin = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), l.owned_begin);
   long owned = 0;
   for (std::size_t i = 0; i < count.extent(0); ++i) owned += count(i) - first(i);
-  return {long(begin(begin.extent(0) - 1)), owned};
+  EXPECT_EQ(l.flat_held, begin(begin.extent(0) - 1));  // the count the bench reports
+  return {long(l.flat_held), owned};
 }
 
 // near_margin < 0: the run's own (adaptive) margin of the near slots; else that margin fixed.
