@@ -269,7 +269,8 @@ struct NewtonStripes {
       int pe = pb + 1;
       while (pe < p1 && begin(pe) < limit) ++pe;
       evaluate(begin(pb), begin(pe), row0);
-      sum(pb, pe, row0);
+      if constexpr (Instant) sum(pb, pe, row0);  // (every particle's instant rows are set)
+      else sum_flat(begin(pb), begin(pe), row0);
       pb = pe;
     }
   }
@@ -355,6 +356,66 @@ struct NewtonStripes {
       fy(i) += f_y;
       tq(i) += t;
       tally.write(i, cum, ins);
+    }
+  }
+
+  // (b) without the instant tallies: the block's slots in one flat loop with no branch (a
+  // particle's varying slot count made the inner loop's exit mispredict once per particle). At a
+  // particle's first slot its row's values are read (no slot of it writes them: its partners are
+  // others) and its own sums restart; every slot stores row + sum, the last store holding the
+  // particle's whole sum: the same additions in the same order as `sum`. A particle without a
+  // slot is not visited: adding its +0 sums would change no bit (forces and tallies start at +0
+  // and only add, so none is -0).
+  void sum_flat(const int t0, const int t1, const int row0) const {
+    const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
+    double *__restrict fx_ = fx.data(), *__restrict fy_ = fy.data(), *__restrict tq_ = tq.data();
+    double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
+    const double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
+    const double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
+    const double *__restrict osx = out[slot::sx] + row0, *__restrict osy = out[slot::sy] + row0;
+    const double *__restrict owork = out[slot::work] + row0, *__restrict odn = out[slot::diss_normal] + row0;
+    const double *__restrict odt = out[slot::diss_tangential] + row0, *__restrict ods = out[slot::diss_sliding] + row0;
+    double* __restrict cum_ = cum.data();
+    const int cs = int(cum.stride(0));
+    double base_x = 0.0, base_y = 0.0, base_t = 0.0, sum_x = 0.0, sum_y = 0.0, sum_t = 0.0;
+    double base_w = 0.0, base_n = 0.0, base_d = 0.0, base_s = 0.0, sum_w = 0.0, sum_n = 0.0, sum_d = 0.0, sum_s = 0.0;
+    int prev = -1;
+    for (int u = t0; u < t1; ++u) {
+      const int i = si_[u], j = sj_[u], q = sq_[u], r = u - t0;
+      const bool first = i != prev;
+      prev = i;
+      lsx_[q] = osx[r];
+      lsy_[q] = osy[r];
+      const double fxi = fx_[i], fyi = fy_[i], tqi = tq_[i];
+      base_x = first ? fxi : base_x;
+      base_y = first ? fyi : base_y;
+      base_t = first ? tqi : base_t;
+      sum_x = (first ? 0.0 : sum_x) + ofx[r];
+      sum_y = (first ? 0.0 : sum_y) + ofy[r];
+      sum_t = (first ? 0.0 : sum_t) + oti[r];
+      fx_[i] = base_x + sum_x;
+      fy_[i] = base_y + sum_y;
+      tq_[i] = base_t + sum_t;
+      fx_[j] -= ofx[r];
+      fy_[j] -= ofy[r];
+      tq_[j] += otj[r];
+      if constexpr (Cumulative) {
+        double* row = cum_ + std::size_t(i) * cs;
+        const double rw = row[tally::shear_work], rn = row[tally::diss_normal];
+        const double rd = row[tally::diss_tangential], rs = row[tally::diss_sliding];
+        base_w = first ? rw : base_w;
+        base_n = first ? rn : base_n;
+        base_d = first ? rd : base_d;
+        base_s = first ? rs : base_s;
+        sum_w = (first ? 0.0 : sum_w) - owork[r];
+        sum_n = (first ? 0.0 : sum_n) + odn[r];
+        sum_d = (first ? 0.0 : sum_d) + odt[r];
+        sum_s = (first ? 0.0 : sum_s) + ods[r];
+        row[tally::shear_work] = base_w + sum_w;
+        row[tally::diss_normal] = base_n + sum_n;
+        row[tally::diss_tangential] = base_d + sum_d;
+        row[tally::diss_sliding] = base_s + sum_s;
+      }
     }
   }
 

@@ -30,23 +30,42 @@ struct Box {
   }
 
   // Wrap a position into [0, L)^2. Crossing y changes x by the offset; the peculiar velocity is
-  // unchanged (the image moves with the mean flow of its own height).
-  KOKKOS_INLINE_FUNCTION void wrap(double& x, double& y) const {
-    if (y >= L) {
-      y -= L;
-      x -= offset;
-    } else if (y < 0.0) {
-      y += L;
-      x += offset;
-    }
-    if (y >= L || y < 0.0) {  // a jump of more than L per step: only reachable by a broken run
-      const double n = kmath::floor(y / L);
-      y -= n * L;
-      x -= n * offset;
-      if (y >= L) y -= L;
-    }
-    x -= L * kmath::floor(x / L);
-    if (x >= L) x -= L;  // x slightly below 0 rounds to L
+  // unchanged (the image moves with the mean flow of its own height). No branch, so that the
+  // host's drift loop vectorizes (kernels/integrate.hpp): every value is computed and the
+  // conditions pick (g++ keeps a branch around a conditional operation or a short-circuit ||),
+  // the same bits as y -= L, x -= offset (and the mirror case).
+  KOKKOS_FORCEINLINE_FUNCTION void wrap(double& x, double& y) const {
+    const bool above = y >= L, below = y < 0.0;
+    const double shift = above ? -1.0 : (below ? 1.0 : 0.0);
+    const double ys = y + shift * L, xs = x + shift * offset;
+    y = shift != 0.0 ? ys : y;
+    x = shift != 0.0 ? xs : x;
+    // a jump of more than L per step (only reachable by a broken run): n whole boxes back
+    const bool far = (y >= L) | (y < 0.0);
+    const double whole = floor_of(y / L);
+    const double n = far ? whole : 0.0;
+    const double yf = y - n * L, xf = x - n * offset;
+    y = far ? yf : y;
+    x = far ? xf : x;
+    const double yl = y - L;
+    y = y >= L ? yl : y;
+    x -= L * floor_of(x / L);
+    const double xl = x - L;
+    x = x >= L ? xl : x;  // x slightly below 0 rounds to L
+  }
+
+  // floor(a), every bit of it (-0, infinities and NaN included), in plain arithmetic: a vector
+  // loop where std::floor is not (g++ vectorizes floor only without trapping math, and a
+  // conversion to an integer under a condition stops it). Below 2^52, adding and taking back
+  // 2^52 (with a's sign) rounds a to a whole number t; floor is t, or t - 1 where t rounded up.
+  // |a| >= 2^52 is already whole, as are +-0; a NaN stays a NaN.
+  KOKKOS_FORCEINLINE_FUNCTION static double floor_of(double a) {
+    const double big = 4503599627370496.0;  // 2^52
+    const bool small = (a > -big) & (a < big);
+    const double m = a < 0.0 ? -big : big;
+    const double t = (a + m) - m;
+    const double f = t > a ? t - 1.0 : t;
+    return small & (a != 0.0) ? f : a;
   }
 
   // Advance the offset by one strain increment, modulo L.

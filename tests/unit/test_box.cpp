@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -134,3 +137,25 @@ TEST(Box, AdvanceKeepsTheOffsetInRangeForEveryStrain) {
 }
 
 }  // namespace
+
+// The wrap's floor (a truncating conversion, so that the host's drift loop vectorizes) is
+// std::floor bit for bit: signed zeros, whole numbers, either side of them, tiny, huge (>= 2^52,
+// where every double is whole), infinities and NaN.
+TEST(Box, FloorOfIsStdFloorInEveryBit) {
+  auto bits = [](double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  std::vector<double> a = {0.0, -0.0, 1e-300, -1e-300, 0.5, -0.5, 1.0, -1.0, 2.5, -2.5,
+                           std::nextafter(1.0, 0.0), std::nextafter(-1.0, 0.0), std::nextafter(-1.0, -2.0),
+                           4503599627370495.5, -4503599627370495.5, 4503599627370496.0, -4503599627370496.0,
+                           9.3e18, -9.3e18, 1e300, -1e300, std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::denorm_min(),
+                           -std::numeric_limits<double>::denorm_min()};
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int t = 0; t < 100000; ++t) a.push_back(u(gen) * std::pow(10.0, double(t % 13) - 4.0));
+  for (double v : a) EXPECT_EQ(bits(Box::floor_of(v)), bits(std::floor(v))) << "a = " << v;
+  EXPECT_TRUE(std::isnan(Box::floor_of(std::numeric_limits<double>::quiet_NaN())));
+}
