@@ -80,7 +80,7 @@ void BM_Triad(benchmark::State& state) {
 BENCHMARK(BM_Triad)->Arg(1 << 20)->Arg(1 << 23)->Arg(1 << 28)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // What one parallel region costs: a kernel over n = 1 (the fork/join alone) or 8192 doubles
-// (the quick scene's N); the step launches five (kick_drift, clear, two colours, kick).
+// (the quick scene's N); the step launches three (kick_drift, the newton forces, kick).
 void BM_ForkJoin(benchmark::State& state) {
   const int n = int(state.range(0));
   Kokkos::View<double*, Exec::memory_space> a("a", n);

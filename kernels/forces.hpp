@@ -441,25 +441,31 @@ struct NewtonStripes {
   }
 };
 
+// newton in one parallel region: a team of every host thread clears F and T, then runs the
+// stripes of colour 0, then those of colour 1, with team barriers between (one fork/join per
+// call instead of three: bench_step BM_ForkJoin). A stripe's work does not depend on the thread
+// that runs it, so the bits do not either.
 template <class ExecSpace, bool Cumulative, bool Instant>
-void newton_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
-                        const ContactLaw& law, const ForceOptions& opt, int colour) {
-  Kokkos::parallel_for("sheardem::Force::newton", Kokkos::RangePolicy<ExecSpace>(0, list.stripes / 2),
-                       NewtonStripes<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour));
-}
-
-// F = 0 and T = 0 (the newton kernel adds into them), one pass
-template <class ExecSpace>
-void clear_forces(const System<ExecSpace>& sys) {
-  auto fx = sys.fx;
-  auto fy = sys.fy;
-  auto tq = sys.torque;
-  Kokkos::parallel_for(
-      "sheardem::Force::clear", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
-        fx(i) = 0.0;
-        fy(i) = 0.0;
-        tq(i) = 0.0;
-      });
+void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
+                   const ContactLaw& law, const ForceOptions& opt) {
+  using Team = Kokkos::TeamPolicy<ExecSpace>;
+  const NewtonStripes<ExecSpace, Cumulative, Instant> c0(sys, list, box, law, opt, 0), c1(sys, list, box, law, opt, 1);
+  double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data();
+  const int n = sys.n, pairs = list.stripes / 2;
+  const auto region = [=](const typename Team::member_type& team) {
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, n), [&](const int i) {
+      fx[i] = 0.0;
+      fy[i] = 0.0;
+      tq[i] = 0.0;
+    });
+    team.team_barrier();
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c0(h); });
+    team.team_barrier();
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c1(h); });
+  };
+  const int most = Team(1, 1).team_size_max(region, Kokkos::ParallelForTag());
+  const int threads = ExecSpace().concurrency() < most ? ExecSpace().concurrency() : most;
+  Kokkos::parallel_for("sheardem::Force::newton", Team(1, threads), region);
 }
 
 template <class ExecSpace, bool Cumulative, bool Instant>
@@ -470,9 +476,7 @@ void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpac
   if constexpr (host) {
     if (kernel == ForceKernel::newton && list.stripes >= 2) {
       if (!list.slots) throw std::logic_error("sheardem: the newton kernel needs a list built with slots");
-      clear_forces(sys);
-      for (int colour = 0; colour < 2; ++colour)
-        newton_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, colour);
+      newton_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt);
       return;
     }
   }
