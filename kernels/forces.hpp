@@ -40,6 +40,15 @@ struct ForceOptions {
 
 enum class ForceKernel { gather, newton };
 
+// What runs right after the forces (compute_forces' tail): on the host's newton shape in the
+// forces' own parallel region after a team barrier, a chunk at a time (chunks(), chunk(c));
+// elsewhere as its own kernel (launch()). The second half kick is one (kernels/integrate.hpp).
+struct NoTail {
+  int chunks() const { return 0; }
+  void chunk(int) const {}
+  void launch() const {}
+};
+
 // The shape a backend uses by default: newton where the memory is the host's, gather elsewhere.
 template <class ExecSpace>
 constexpr ForceKernel default_force_kernel() {
@@ -442,12 +451,12 @@ struct NewtonStripes {
 };
 
 // newton in one parallel region: a team of every host thread clears F and T, then runs the
-// stripes of colour 0, then those of colour 1, with team barriers between (one fork/join per
-// call instead of three: bench_step BM_ForkJoin). A stripe's work does not depend on the thread
+// stripes of colour 0, then those of colour 1, then the tail, with team barriers between (one
+// fork/join per call instead of four). A stripe's work does not depend on the thread
 // that runs it, so the bits do not either.
-template <class ExecSpace, bool Cumulative, bool Instant>
+template <class ExecSpace, bool Cumulative, bool Instant, class Tail>
 void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
-                   const ContactLaw& law, const ForceOptions& opt) {
+                   const ContactLaw& law, const ForceOptions& opt, const Tail& tail) {
   using Team = Kokkos::TeamPolicy<ExecSpace>;
   const NewtonStripes<ExecSpace, Cumulative, Instant> c0(sys, list, box, law, opt, 0), c1(sys, list, box, law, opt, 1);
   double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data();
@@ -462,39 +471,44 @@ void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& 
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c0(h); });
     team.team_barrier();
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c1(h); });
+    if (tail.chunks() == 0) return;
+    team.team_barrier();
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, tail.chunks()), [&](const int c) { tail.chunk(c); });
   };
   const int most = Team(1, 1).team_size_max(region, Kokkos::ParallelForTag());
   const int threads = ExecSpace().concurrency() < most ? ExecSpace().concurrency() : most;
   Kokkos::parallel_for("sheardem::Force::newton", Team(1, threads), region);
 }
 
-template <class ExecSpace, bool Cumulative, bool Instant>
+template <class ExecSpace, bool Cumulative, bool Instant, class Tail>
 void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
-                       const ContactLaw& law, const ForceOptions& opt, ForceKernel kernel) {
+                       const ContactLaw& law, const ForceOptions& opt, ForceKernel kernel, const Tail& tail) {
   // newton is a host shape (a work item per stripe, a host SIMD loop); elsewhere gather
   constexpr bool host = std::is_same<typename ExecSpace::memory_space, Kokkos::HostSpace>::value;
   if constexpr (host) {
     if (kernel == ForceKernel::newton && list.stripes >= 2) {
       if (!list.slots) throw std::logic_error("sheardem: the newton kernel needs a list built with slots");
-      newton_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt);
+      newton_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, tail);
       return;
     }
   }
   compute_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt);
   gather_pair_forces(sys, list);
+  tail.launch();
 }
 
-// F, torques and the asked tallies of the current state; the springs advance by opt.dt.
-template <class ExecSpace>
+// F, torques and the asked tallies of the current state; the springs advance by opt.dt. Then the
+// tail (NoTail above), if one is given.
+template <class ExecSpace, class Tail = NoTail>
 void compute_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
                     const ContactLaw& law, const ForceOptions& opt,
-                    ForceKernel kernel = default_force_kernel<ExecSpace>()) {
+                    ForceKernel kernel = default_force_kernel<ExecSpace>(), const Tail& tail = Tail{}) {
   if (opt.cumulative) {
-    if (opt.instant) compute_forces_as<ExecSpace, true, true>(sys, list, box, law, opt, kernel);
-    else compute_forces_as<ExecSpace, true, false>(sys, list, box, law, opt, kernel);
+    if (opt.instant) compute_forces_as<ExecSpace, true, true>(sys, list, box, law, opt, kernel, tail);
+    else compute_forces_as<ExecSpace, true, false>(sys, list, box, law, opt, kernel, tail);
   } else {
-    if (opt.instant) compute_forces_as<ExecSpace, false, true>(sys, list, box, law, opt, kernel);
-    else compute_forces_as<ExecSpace, false, false>(sys, list, box, law, opt, kernel);
+    if (opt.instant) compute_forces_as<ExecSpace, false, true>(sys, list, box, law, opt, kernel, tail);
+    else compute_forces_as<ExecSpace, false, false>(sys, list, box, law, opt, kernel, tail);
   }
 }
 

@@ -137,18 +137,31 @@ struct IntegrationArrays {
 
 // The second half kick: c(t + dt) from F(t + dt).
 template <class ExecSpace>
+void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt);
+
+// The second half kick as the forces' tail (kernels/forces.hpp, NoTail): a chunk of the host
+// shape at a time in the forces' parallel region (host newton), else kick() as its own kernel.
+template <class ExecSpace>
+struct SecondKick {
+  System<ExecSpace> sys;
+  IntegratorOptions opt;
+  int chunks() const { return (sys.n + kIntegrationChunk - 1) / kIntegrationChunk; }
+  void chunk(int c) const {
+    double r2 = 0.0, s2 = 0.0;
+    IntegrationArrays(sys).template run<false>(c * kIntegrationChunk, kmin(sys.n, (c + 1) * kIntegrationChunk),
+                                               HalfKick(sys.mass, opt), Drift{}, r2, s2);
+  }
+  void launch() const { kick(sys, opt); }
+};
+
+template <class ExecSpace>
 void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt) {
-  const HalfKick k(sys.mass, opt);
   if constexpr (host_integration<ExecSpace>()) {
-    const IntegrationArrays a(sys);
-    const Drift none{};
-    Kokkos::parallel_for(
-        "sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, (sys.n + kIntegrationChunk - 1) / kIntegrationChunk),
-        [=](const int c) {
-          double r2 = 0.0, s2 = 0.0;
-          a.template run<false>(c * kIntegrationChunk, kmin(a.n, (c + 1) * kIntegrationChunk), k, none, r2, s2);
-        });
+    const SecondKick<ExecSpace> second{sys, opt};
+    Kokkos::parallel_for("sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, second.chunks()),
+                         [=](const int c) { second.chunk(c); });
   } else {
+    const HalfKick k(sys.mass, opt);
     auto vx = sys.vx;
     auto vy = sys.vy;
     auto w = sys.omega;

@@ -117,11 +117,10 @@ class Simulation {
       lap.reset();
     }
     if (keep_near_slots(moved)) lap.reset();
-    compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies
-                   ForceOptions::step(run_.dt, dgamma, run_.energy_budget, tally_instant), kernel_);
+    compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies, then
+                   ForceOptions::step(run_.dt, dgamma, run_.energy_budget, tally_instant), kernel_,
+                   SecondKick<ExecSpace>{sys_, iopt_});  // c(t + dt) (on the host in the same region)
     lap(&StageTimes::forces);
-    kick(sys_, iopt_);                                  // c(t + dt)
-    lap(&StageTimes::integrate);
     ++step_;
     strain_ = run_.strain_at(step_);
   }

@@ -130,10 +130,12 @@ TEST_F(SweepScaleOut, KilledWorkerHasItsRunRequeued) {
   GTEST_SKIP() << "built without MPI";
 #endif
   const fs::path ref = reference(), out = dir_ / "killed";
+  // (0.15 s: well inside the run, which takes 0.5 - 1.1 s on 2 cores; at 0.4 s a fast run had
+  // sometimes finished, and the kill then hit the rank's next run)
   const Result r =
-      shell(dir_, "SHEARDEM_SWEEP_TEST_DIE='phi=0.8/seed1@0.4' " + mpirun("--enable-recovery") + sweep(out, "--heartbeat 0.5"));
+      shell(dir_, "SHEARDEM_SWEEP_TEST_DIE='phi=0.8/seed1@0.15' " + mpirun("--enable-recovery") + sweep(out, "--heartbeat 0.5"));
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("this rank dies 0.40 s into phi=0.8/seed1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("this rank dies 0.15 s into phi=0.8/seed1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("phi=0.8/seed1 goes back to the queue (try 2 of 3 next)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("4 runs done, 0 failed"), std::string::npos) << r.output;
   const H5File f = H5File::open_read((out / "sweep.h5").string());
@@ -149,7 +151,7 @@ TEST_F(SweepScaleOut, WithoutRecoveryTheJobStopsNamingTheRunAndASecondMpirunResu
   GTEST_SKIP() << "built without MPI";
 #endif
   const fs::path ref = reference(), out = dir_ / "stopped";
-  const Result r = shell(dir_, "SHEARDEM_SWEEP_TEST_DIE='phi=0.8/seed1@0.4' " + mpirun("") + sweep(out, "--heartbeat 0.5"));
+  const Result r = shell(dir_, "SHEARDEM_SWEEP_TEST_DIE='phi=0.8/seed1@0.15' " + mpirun("") + sweep(out, "--heartbeat 0.5"));
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.status, 124) << "a hang: " << r.output;
   const auto flight = r.output.find("in flight:\n");
