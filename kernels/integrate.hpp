@@ -76,9 +76,15 @@ struct DriftMaxima {
 //   host: a work item per chunk of particles, the chunk one SIMD loop over raw pointers (g++
 //         does not vectorize a Kokkos lambda's per-index calls: 2.5x slower, bench integ at
 //         N = 8192 on 1 thread, 9.7 against 3.9 ns per particle-step).
+// (Either on a host backend, where tests compare them: test_golden IntegrationShapesAgreeBitwise.)
+enum class IntegrationShape { per_particle, chunks };
 template <class ExecSpace>
 constexpr bool host_integration() {
   return std::is_same<typename ExecSpace::memory_space, Kokkos::HostSpace>::value;
+}
+template <class ExecSpace>
+constexpr IntegrationShape default_integration_shape() {
+  return host_integration<ExecSpace>() ? IntegrationShape::chunks : IntegrationShape::per_particle;
 }
 constexpr int kIntegrationChunk = 512;
 
@@ -135,9 +141,32 @@ struct IntegrationArrays {
   }
 };
 
+// Half a kick of particle i on the System's Views (the device shape): c, w, and the SLLOD term's
+// shear work into its tally; the new c returned (the drift of kick_drift moves with it).
+template <class ExecSpace>
+struct KickParticle {
+  typename System<ExecSpace>::template view<double*> vx, vy, w, fx, fy, tq, d;
+  typename System<ExecSpace>::template view<double**> cum;
+  HalfKick k;
+  KickParticle(const System<ExecSpace>& sys, const IntegratorOptions& opt)
+      : vx(sys.vx), vy(sys.vy), w(sys.omega), fx(sys.fx), fy(sys.fy), tq(sys.torque), d(sys.diameter),
+        cum(sys.cumulative), k(sys.mass, opt) {}
+  KOKKOS_INLINE_FUNCTION void operator()(int i, double& cx, double& cy) const {
+    cx = vx(i);
+    cy = vy(i);
+    double work;
+    k(cx, cy, fx(i), fy(i), work);
+    if (k.shear != 0.0) cum(i, tally::shear_work) += work;
+    vx(i) = cx;
+    vy(i) = cy;
+    if (k.rot) w(i) = k.spin(w(i), tq(i), d(i));
+  }
+};
+
 // The second half kick: c(t + dt) from F(t + dt).
 template <class ExecSpace>
-void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt);
+void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt,
+          IntegrationShape shape = default_integration_shape<ExecSpace>());
 
 // The second half kick as the forces' tail (kernels/forces.hpp, NoTail): a chunk of the host
 // shape at a time in the forces' parallel region (host newton), else kick() as its own kernel.
@@ -155,82 +184,64 @@ struct SecondKick {
 };
 
 template <class ExecSpace>
-void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt) {
+void kick(const System<ExecSpace>& sys, const IntegratorOptions& opt, IntegrationShape shape) {
   if constexpr (host_integration<ExecSpace>()) {
-    const SecondKick<ExecSpace> second{sys, opt};
-    Kokkos::parallel_for("sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, second.chunks()),
-                         [=](const int c) { second.chunk(c); });
-  } else {
-    const HalfKick k(sys.mass, opt);
-    auto vx = sys.vx;
-    auto vy = sys.vy;
-    auto w = sys.omega;
-    auto fx = sys.fx;
-    auto fy = sys.fy;
-    auto tq = sys.torque;
-    auto d = sys.diameter;
-    auto cum = sys.cumulative;
-    Kokkos::parallel_for(
-        "sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
-          double cx = vx(i), cy = vy(i), work;
-          k(cx, cy, fx(i), fy(i), work);
-          if (k.shear != 0.0) cum(i, tally::shear_work) += work;
-          vx(i) = cx;
-          vy(i) = cy;
-          if (k.rot) w(i) = k.spin(w(i), tq(i), d(i));
-        });
+    if (shape == IntegrationShape::chunks) {
+      const SecondKick<ExecSpace> second{sys, opt};
+      Kokkos::parallel_for("sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, second.chunks()),
+                           [=](const int c) { second.chunk(c); });
+      return;
+    }
   }
+  const KickParticle<ExecSpace> kick_particle(sys, opt);
+  Kokkos::parallel_for(
+      "sheardem::Integrate::kick", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
+        double cx, cy;
+        kick_particle(i, cx, cy);
+      });
 }
 
 // The first half kick and the drift, fused (one pass: each particle's kick then its move).
 template <class ExecSpace>
-DriftMaxima kick_drift(const System<ExecSpace>& sys, const Box& box_after, const IntegratorOptions& opt) {
+DriftMaxima kick_drift(const System<ExecSpace>& sys, const Box& box_after, const IntegratorOptions& opt,
+                       IntegrationShape shape = default_integration_shape<ExecSpace>()) {
   const HalfKick k(sys.mass, opt);
   const Drift dr{opt.dt, opt.dgamma, box_after};
   DriftMaxima m;
   if constexpr (host_integration<ExecSpace>()) {
-    const IntegrationArrays a(sys);
-    Kokkos::parallel_reduce(
-        "sheardem::Integrate::kick_drift",
-        Kokkos::RangePolicy<ExecSpace>(0, (sys.n + kIntegrationChunk - 1) / kIntegrationChunk),
-        [=](const int c, double& local_max, double& local_step) {
-          a.template run<true>(c * kIntegrationChunk, kmin(a.n, (c + 1) * kIntegrationChunk), k, dr, local_max,
-                               local_step);
-        },
-        Kokkos::Max<double>(m.dr2), Kokkos::Max<double>(m.step2));
-  } else {
-    auto x = sys.x;
-    auto y = sys.y;
-    auto vx = sys.vx;
-    auto vy = sys.vy;
-    auto w = sys.omega;
-    auto fx = sys.fx;
-    auto fy = sys.fy;
-    auto tq = sys.torque;
-    auto d = sys.diameter;
-    auto drx = sys.drx;
-    auto dry = sys.dry;
-    auto cum = sys.cumulative;
-    Kokkos::parallel_reduce(
-        "sheardem::Integrate::kick_drift", Kokkos::RangePolicy<ExecSpace>(0, sys.n),
-        KOKKOS_LAMBDA(const int i, double& local_max, double& local_step) {
-          double cx = vx(i), cy = vy(i), work;
-          k(cx, cy, fx(i), fy(i), work);
-          if (k.shear != 0.0) cum(i, tally::shear_work) += work;
-          vx(i) = cx;
-          vy(i) = cy;
-          if (k.rot) w(i) = k.spin(w(i), tq(i), d(i));
-          double xi = x(i), yi = y(i), rx = drx(i), ry = dry(i), r2, s2;
-          dr(cx, cy, xi, yi, rx, ry, r2, s2);
-          x(i) = xi;
-          y(i) = yi;
-          drx(i) = rx;
-          dry(i) = ry;
-          if (r2 > local_max) local_max = r2;
-          if (s2 > local_step) local_step = s2;
-        },
-        Kokkos::Max<double>(m.dr2), Kokkos::Max<double>(m.step2));
+    if (shape == IntegrationShape::chunks) {
+      const IntegrationArrays a(sys);
+      Kokkos::parallel_reduce(
+          "sheardem::Integrate::kick_drift",
+          Kokkos::RangePolicy<ExecSpace>(0, (sys.n + kIntegrationChunk - 1) / kIntegrationChunk),
+          [=](const int c, double& local_max, double& local_step) {
+            a.template run<true>(c * kIntegrationChunk, kmin(a.n, (c + 1) * kIntegrationChunk), k, dr, local_max,
+                                 local_step);
+          },
+          Kokkos::Max<double>(m.dr2), Kokkos::Max<double>(m.step2));
+      return m;
+    }
   }
+  auto x = sys.x;
+  auto y = sys.y;
+  auto drx = sys.drx;
+  auto dry = sys.dry;
+  const KickParticle<ExecSpace> kick_particle(sys, opt);
+  Kokkos::parallel_reduce(
+      "sheardem::Integrate::kick_drift", Kokkos::RangePolicy<ExecSpace>(0, sys.n),
+      KOKKOS_LAMBDA(const int i, double& local_max, double& local_step) {
+        double cx, cy;
+        kick_particle(i, cx, cy);
+        double xi = x(i), yi = y(i), rx = drx(i), ry = dry(i), r2, s2;
+        dr(cx, cy, xi, yi, rx, ry, r2, s2);
+        x(i) = xi;
+        y(i) = yi;
+        drx(i) = rx;
+        dry(i) = ry;
+        if (r2 > local_max) local_max = r2;
+        if (s2 > local_step) local_step = s2;
+      },
+      Kokkos::Max<double>(m.dr2), Kokkos::Max<double>(m.step2));
   return m;
 }
 

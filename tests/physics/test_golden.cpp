@@ -249,6 +249,65 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   RecordProperty("max_force_difference_over_max_force", std::to_string(worst_f / fmax));
 }
 
+// The integration's two shapes (kernels/integrate.hpp: one work item per particle, the device's;
+// SIMD loops over chunks, the host's) are the same laws: bitwise the same state and maxima after
+// kick_drift and kick, with and without the SLLOD term and rotation, across box crossings (the
+// wrap) on a sheared state. (On a device only the per-particle shape exists: skipped.)
+TEST(Golden, IntegrationShapesAgreeBitwise) {
+  if (!host_integration<Exec>()) GTEST_SKIP() << "the chunked shape is the host's";
+  const Params p = test::deck(
+      "[system]\nn_particles = 2000\nphi = 0.84\nrelax_steps = 300\nseed = 5\n[shear]\nrate = 2.5e-3\n"
+      "[run]\ndt = 0.02\n");
+  Simulation<Exec> sim(p);
+  sim.initialize();
+  for (int s = 0; s < 100; ++s) sim.step();
+  auto& sys = sim.system();
+  const System<Exec> start = [&] {
+    System<Exec> c(sys.n);
+    c.mass = sys.mass;
+    copy_fields(c, sys, [](auto) { return true; });
+    return c;
+  }();
+  long crossings = 0;
+  for (const bool sllod : {false, true}) {
+    for (const bool rotation : {true, false}) {
+      IntegratorOptions opt;
+      opt.dt = 40.0 * p.run.dt;  // (large moves: many particles cross the box's edges)
+      opt.rate = p.shear.rate;
+      opt.dgamma = opt.rate * opt.dt;
+      opt.sllod = sllod;
+      opt.rotation = rotation;
+      Box box = sim.box();
+      box.advance(opt.dgamma);
+      auto run = [&](IntegrationShape shape, DriftMaxima& m) {
+        copy_fields(sys, start, [](auto) { return true; });
+        m = kick_drift(sys, box, opt, shape);
+        kick(sys, opt, shape);
+        return host_copy(sys);
+      };
+      DriftMaxima mp, mc;
+      const HostSystem a = run(IntegrationShape::per_particle, mp), b = run(IntegrationShape::chunks, mc);
+      const HostSystem s0 = host_copy(start);
+      EXPECT_EQ(mp.dr2, mc.dr2);
+      EXPECT_EQ(mp.step2, mc.step2);
+      for (int i = 0; i < sys.n; ++i) {
+        ASSERT_EQ(a.x(i), b.x(i)) << "particle " << i;
+        ASSERT_EQ(a.y(i), b.y(i)) << "particle " << i;
+        ASSERT_EQ(a.vx(i), b.vx(i)) << "particle " << i;
+        ASSERT_EQ(a.vy(i), b.vy(i)) << "particle " << i;
+        ASSERT_EQ(a.omega(i), b.omega(i)) << "particle " << i;
+        ASSERT_EQ(a.drx(i), b.drx(i)) << "particle " << i;
+        ASSERT_EQ(a.dry(i), b.dry(i)) << "particle " << i;
+        for (int c = 0; c < int(a.cumulative.extent(1)); ++c) ASSERT_EQ(a.cumulative(i, c), b.cumulative(i, c));
+        ASSERT_TRUE(a.x(i) >= 0.0 && a.x(i) < box.L && a.y(i) >= 0.0 && a.y(i) < box.L) << "particle " << i;
+        if (std::abs(a.y(i) - s0.y(i)) > 0.5 * box.L || std::abs(a.x(i) - s0.x(i)) > 0.5 * box.L) ++crossings;
+      }
+    }
+  }
+  EXPECT_GT(crossings, 0) << "no particle crossed an edge: the wrap's selects were not exercised";
+  RecordProperty("crossings", std::to_string(crossings));
+}
+
 // A list built for gather (no flat owner slots) is refused by the newton kernel, not read past.
 TEST(Golden, NewtonKernelRefusesAListWithoutSlots) {
   if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
