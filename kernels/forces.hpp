@@ -75,16 +75,25 @@ struct PairTerms {
 // so a step without tallies carries none of their arithmetic), then writes to its rows.
 template <bool Cumulative, bool Instant>
 struct OwnerTallies {
-  double work = 0.0, dn = 0.0, dtan = 0.0, dsl = 0.0;
+  double c[tally::n_cumulative] = {};  // the cumulative ones, by tally index
   double pxx = 0.0, pxy = 0.0, pyx = 0.0, pyy = 0.0, en = 0.0, et = 0.0, nct = 0.0, nsl = 0.0;
+
+  // What a pair adds to its owner's cumulative tallies, by tally index (the shear work on the
+  // pair is subtracted: s + (-w) is s - w, bit for bit). The one place of this mapping (the
+  // newton kernel's flat sums use it too).
+  KOKKOS_INLINE_FUNCTION static void cumulative_terms(const PairTerms& p, double (&v)[tally::n_cumulative]) {
+    v[tally::shear_work] = -p.work;
+    v[tally::diss_normal] = p.dn;
+    v[tally::diss_tangential] = p.dt;
+    v[tally::diss_sliding] = p.ds;
+  }
 
   // a slot evaluated by the law (touching, or a spring being cleared: its energy is in dt)
   KOKKOS_INLINE_FUNCTION void add(const PairTerms& p, const ContactLaw& law) {
     if constexpr (Cumulative) {
-      work -= p.work;
-      dn += p.dn;
-      dtan += p.dt;
-      dsl += p.ds;
+      double v[tally::n_cumulative];
+      cumulative_terms(p, v);
+      for (int k = 0; k < tally::n_cumulative; ++k) c[k] += v[k];
     }
     if constexpr (Instant) {
       pxx += p.dx * p.fx;
@@ -102,10 +111,7 @@ struct OwnerTallies {
   template <class Cum, class Ins>
   KOKKOS_INLINE_FUNCTION void write(int i, const Cum& cum, const Ins& ins) const {
     if constexpr (Cumulative) {
-      cum(i, tally::shear_work) += work;
-      cum(i, tally::diss_normal) += dn;
-      cum(i, tally::diss_tangential) += dtan;
-      cum(i, tally::diss_sliding) += dsl;
+      for (int k = 0; k < tally::n_cumulative; ++k) cum(i, k) += c[k];
     }
     if constexpr (Instant) {
       ins(i, tally::pxx) = pxx;
@@ -382,12 +388,10 @@ struct NewtonStripes {
     const double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
     const double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
     const double *__restrict osx = out[slot::sx] + row0, *__restrict osy = out[slot::sy] + row0;
-    const double *__restrict owork = out[slot::work] + row0, *__restrict odn = out[slot::diss_normal] + row0;
-    const double *__restrict odt = out[slot::diss_tangential] + row0, *__restrict ods = out[slot::diss_sliding] + row0;
     double* __restrict cum_ = cum.data();
     const int cs = int(cum.stride(0));
     double base_x = 0.0, base_y = 0.0, base_t = 0.0, sum_x = 0.0, sum_y = 0.0, sum_t = 0.0;
-    double base_w = 0.0, base_n = 0.0, base_d = 0.0, base_s = 0.0, sum_w = 0.0, sum_n = 0.0, sum_d = 0.0, sum_s = 0.0;
+    double base_c[tally::n_cumulative] = {}, sum_c[tally::n_cumulative] = {};
     int prev = -1;
     for (int u = t0; u < t1; ++u) {
       const int i = si_[u], j = sj_[u], q = sq_[u], r = u - t0;
@@ -410,20 +414,14 @@ struct NewtonStripes {
       tq_[j] += otj[r];
       if constexpr (Cumulative) {
         double* row = cum_ + std::size_t(i) * cs;
-        const double rw = row[tally::shear_work], rn = row[tally::diss_normal];
-        const double rd = row[tally::diss_tangential], rs = row[tally::diss_sliding];
-        base_w = first ? rw : base_w;
-        base_n = first ? rn : base_n;
-        base_d = first ? rd : base_d;
-        base_s = first ? rs : base_s;
-        sum_w = (first ? 0.0 : sum_w) - owork[r];
-        sum_n = (first ? 0.0 : sum_n) + odn[r];
-        sum_d = (first ? 0.0 : sum_d) + odt[r];
-        sum_s = (first ? 0.0 : sum_s) + ods[r];
-        row[tally::shear_work] = base_w + sum_w;
-        row[tally::diss_normal] = base_n + sum_n;
-        row[tally::diss_tangential] = base_d + sum_d;
-        row[tally::diss_sliding] = base_s + sum_s;
+        double v[tally::n_cumulative];
+        OwnerTallies<Cumulative, false>::cumulative_terms(terms(i, j, row0 + r), v);
+        for (int k = 0; k < tally::n_cumulative; ++k) {
+          const double rk = row[k];
+          base_c[k] = first ? rk : base_c[k];
+          sum_c[k] = (first ? 0.0 : sum_c[k]) + v[k];
+          row[k] = base_c[k] + sum_c[k];
+        }
       }
     }
   }

@@ -4,7 +4,8 @@
 // The drift also accumulates the nonaffine displacement since the last rebuild and returns
 // max |dr|^2 (the rebuild check) and the largest move of this step (the near slots' check,
 // kernels/neighbor_list.hpp), the two numbers the host reads each step. The first kick and the
-// drift run as one kernel (kick_drift); the second kick alone.
+// drift run as one kernel (kick_drift); the second kick alone (kick), or as the tail of the
+// forces (SecondKick: on the host in the forces' own parallel region, kernels/forces.hpp).
 #pragma once
 #include <type_traits>
 
@@ -100,10 +101,14 @@ struct IntegrationArrays {
         fx(sys.fx.data()), fy(sys.fy.data()), tq(sys.torque.data()), d(sys.diameter.data()), drx(sys.drx.data()),
         dry(sys.dry.data()), cum(sys.cumulative.data()), n(sys.n), cum_stride(int(sys.cumulative.stride(0))) {}
 
-  // particles [i0, i1): half a kick, then (WithDrift) the move; maxima of the drift's r2 and s2.
+  // The chunks of kIntegrationChunk particles (the host shape's work items).
+  int chunks() const { return (n + kIntegrationChunk - 1) / kIntegrationChunk; }
+
+  // chunk c: half a kick, then (WithDrift) the move; maxima of the drift's r2 and s2.
   // (Rotation a template argument: a branch on it in the loop stops g++ vectorizing.)
   template <bool WithDrift>
-  void run(int i0, int i1, const HalfKick& k, const Drift& dr, double& max_r2, double& max_s2) const {
+  void run(int c, const HalfKick& k, const Drift& dr, double& max_r2, double& max_s2) const {
+    const int i0 = c * kIntegrationChunk, i1 = kmin(n, i0 + kIntegrationChunk);
     if (k.rot) run<WithDrift, true>(i0, i1, k, dr, max_r2, max_s2);
     else run<WithDrift, false>(i0, i1, k, dr, max_r2, max_s2);
   }
@@ -174,11 +179,10 @@ template <class ExecSpace>
 struct SecondKick {
   System<ExecSpace> sys;
   IntegratorOptions opt;
-  int chunks() const { return (sys.n + kIntegrationChunk - 1) / kIntegrationChunk; }
+  int chunks() const { return IntegrationArrays(sys).chunks(); }
   void chunk(int c) const {
     double r2 = 0.0, s2 = 0.0;
-    IntegrationArrays(sys).template run<false>(c * kIntegrationChunk, kmin(sys.n, (c + 1) * kIntegrationChunk),
-                                               HalfKick(sys.mass, opt), Drift{}, r2, s2);
+    IntegrationArrays(sys).template run<false>(c, HalfKick(sys.mass, opt), Drift{}, r2, s2);
   }
   void launch() const { kick(sys, opt); }
 };
@@ -212,11 +216,9 @@ DriftMaxima kick_drift(const System<ExecSpace>& sys, const Box& box_after, const
     if (shape == IntegrationShape::chunks) {
       const IntegrationArrays a(sys);
       Kokkos::parallel_reduce(
-          "sheardem::Integrate::kick_drift",
-          Kokkos::RangePolicy<ExecSpace>(0, (sys.n + kIntegrationChunk - 1) / kIntegrationChunk),
+          "sheardem::Integrate::kick_drift", Kokkos::RangePolicy<ExecSpace>(0, a.chunks()),
           [=](const int c, double& local_max, double& local_step) {
-            a.template run<true>(c * kIntegrationChunk, kmin(a.n, (c + 1) * kIntegrationChunk), k, dr, local_max,
-                                 local_step);
+            a.template run<true>(c, k, dr, local_max, local_step);
           },
           Kokkos::Max<double>(m.dr2), Kokkos::Max<double>(m.step2));
       return m;
