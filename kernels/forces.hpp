@@ -246,7 +246,10 @@ void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
 // newton, per stripe: (a) the law on every owner slot of the stripe in one SIMD loop (no branch:
 // separated pairs give zeros, physics/contact_law.hpp), its values left in the slot scratch
 // (NeighborList::slot_out); (b) in stripe order, each owner's sums and its partners' shares (the
-// partner's force straight into its row: Newton's third law) and the springs stored back.
+// partner's force straight into its row: Newton's third law) and the springs stored back. The
+// cumulative tallies are not kept per owner here: (b) sums them over the stripe's slots in slot
+// order into NeighborList::stripe_tally, and newton_forces adds the stripes, in stripe order, to
+// System::pair_cumulative (no per-particle rows to read and write at every slot).
 template <class ExecSpace, bool Cumulative, bool Instant>
 struct NewtonStripes {
   using sys_t = System<ExecSpace>;
@@ -258,6 +261,7 @@ struct NewtonStripes {
   const double *sri, *srj;                // and their radii
   double *lsx, *lsy;                      // the springs, in their rows
   double* out[slot::count];               // the slot scratch, one column per value
+  double* stripe_tally;                   // (stripes, tally::n_cumulative), row-major
   Box box;
   ContactLaw law;
   double dt, dgamma;
@@ -268,7 +272,8 @@ struct NewtonStripes {
       : fx(sys.fx), fy(sys.fy), tq(sys.torque), cum(sys.cumulative), ins(sys.instant), order(l.stripe_order),
         offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
         vy(sys.vy.data()), w(sys.omega.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
-        sq(l.slot_q.data()), sri(l.slot_ri.data()), srj(l.slot_rj.data()), lsx(l.spring_x.data()), lsy(l.spring_y.data()), box(b), law(cl), dt(opt.dt),
+        sq(l.slot_q.data()), sri(l.slot_ri.data()), srj(l.slot_rj.data()), lsx(l.spring_x.data()),
+        lsy(l.spring_y.data()), stripe_tally(l.stripe_tally.data()), box(b), law(cl), dt(opt.dt),
         dgamma(opt.dgamma), colour(c), block_slots(l.block_slots) {
     for (int v = 0; v < slot::count; ++v) out[v] = &l.slot_out(0, v);
   }
@@ -279,14 +284,36 @@ struct NewtonStripes {
     const int s = 2 * h + colour;
     const int p0 = offset(s), p1 = offset(s + 1);
     const int row0 = h * block_slots;  // slot begin(pb) + r's values in scratch row row0 + r
+    double acc[tally::n_cumulative] = {};  // the stripe's cumulative tallies, in slot order
     for (int pb = p0; pb < p1;) {
       const int limit = begin(pb) + NeighborList<ExecSpace>::slot_block;
       int pe = pb + 1;
       while (pe < p1 && begin(pe) < limit) ++pe;
       evaluate(begin(pb), begin(pe), row0);
-      if constexpr (Instant) sum(pb, pe, row0);  // (every particle's instant rows are set)
-      else sum_flat(begin(pb), begin(pe), row0);
+      if constexpr (Instant) sum(pb, pe, row0, acc);  // (every particle's instant rows are set)
+      else sum_flat(begin(pb), begin(pe), row0, acc);
       pb = pe;
+    }
+    if constexpr (Cumulative) {
+      for (int k = 0; k < tally::n_cumulative; ++k) stripe_tally[s * tally::n_cumulative + k] = acc[k];
+    }
+  }
+
+  // The stripes' cumulative tallies of this step, in stripe order, added to the system's (after
+  // both colours; one thread).
+  static void add_stripe_tallies(const double* stripe_tally, int stripes, double* pair_cumulative) {
+    double step[tally::n_cumulative] = {};
+    for (int s = 0; s < stripes; ++s)
+      for (int k = 0; k < tally::n_cumulative; ++k) step[k] += stripe_tally[s * tally::n_cumulative + k];
+    for (int k = 0; k < tally::n_cumulative; ++k) pair_cumulative[k] += step[k];
+  }
+
+  // a slot's cumulative terms added to the stripe's
+  static void add_cumulative(const PairTerms& p, double (&acc)[tally::n_cumulative]) {
+    if constexpr (Cumulative) {
+      double v[tally::n_cumulative];
+      OwnerTallies<Cumulative, false>::cumulative_terms(p, v);
+      for (int k = 0; k < tally::n_cumulative; ++k) acc[k] += v[k];
     }
   }
 
@@ -349,12 +376,12 @@ struct NewtonStripes {
   }
 
   // (b) particles [p0, p1) of the stripe order: springs back to the rows, the sums
-  void sum(const int p0, const int p1, const int row0) const {
+  void sum(const int p0, const int p1, const int row0, double (&acc)[tally::n_cumulative]) const {
     const int shift = row0 - begin(p0);
     for (int p = p0; p < p1; ++p) {
       const int i = order(p);
       double f_x = 0.0, f_y = 0.0, t = 0.0;
-      OwnerTallies<Cumulative, Instant> tally;
+      OwnerTallies<false, Instant> tally;
       for (int u = begin(p); u < begin(p + 1); ++u) {
         const int j = sj[u], q = sq[u], r = u + shift;
         lsx[q] = out[slot::sx][r];
@@ -365,7 +392,9 @@ struct NewtonStripes {
         fx(j) -= out[slot::fx][r];
         fy(j) -= out[slot::fy][r];
         tq(j) += out[slot::tj][r];
-        if constexpr (Cumulative || Instant) tally.add(terms(i, j, r), law);
+        const PairTerms pt = terms(i, j, r);
+        if constexpr (Instant) tally.add(pt, law);
+        add_cumulative(pt, acc);
       }
       fx(i) += f_x;
       fy(i) += f_y;
@@ -381,17 +410,14 @@ struct NewtonStripes {
   // particle's whole sum: the same additions in the same order as `sum`. A particle without a
   // slot is not visited: adding its +0 sums would change no bit (forces and tallies start at +0
   // and only add, so none is -0).
-  void sum_flat(const int t0, const int t1, const int row0) const {
+  void sum_flat(const int t0, const int t1, const int row0, double (&acc)[tally::n_cumulative]) const {
     const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
     double *__restrict fx_ = fx.data(), *__restrict fy_ = fy.data(), *__restrict tq_ = tq.data();
     double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
     const double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
     const double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
     const double *__restrict osx = out[slot::sx] + row0, *__restrict osy = out[slot::sy] + row0;
-    double* __restrict cum_ = cum.data();
-    const int cs = int(cum.stride(0));
     double base_x = 0.0, base_y = 0.0, base_t = 0.0, sum_x = 0.0, sum_y = 0.0, sum_t = 0.0;
-    double base_c[tally::n_cumulative] = {}, sum_c[tally::n_cumulative] = {};
     int prev = -1;
     for (int u = t0; u < t1; ++u) {
       const int i = si_[u], j = sj_[u], q = sq_[u], r = u - t0;
@@ -412,32 +438,28 @@ struct NewtonStripes {
       fx_[j] -= ofx[r];
       fy_[j] -= ofy[r];
       tq_[j] += otj[r];
-      if constexpr (Cumulative) {
-        double* row = cum_ + std::size_t(i) * cs;
-        double v[tally::n_cumulative];
-        OwnerTallies<Cumulative, false>::cumulative_terms(terms(i, j, row0 + r), v);
-        for (int k = 0; k < tally::n_cumulative; ++k) {
-          const double rk = row[k];
-          base_c[k] = first ? rk : base_c[k];
-          sum_c[k] = (first ? 0.0 : sum_c[k]) + v[k];
-          row[k] = base_c[k] + sum_c[k];
-        }
-      }
+      add_cumulative(budget_terms(row0 + r), acc);
     }
+  }
+
+  // scratch row u's budget terms (the rest zero)
+  PairTerms budget_terms(int u) const {
+    PairTerms p{};
+    p.work = out[slot::work][u];
+    p.dn = out[slot::diss_normal][u];
+    p.dt = out[slot::diss_tangential][u];
+    p.ds = out[slot::diss_sliding][u];
+    return p;
   }
 
   // scratch row u's PairTerms (and, for the instant tallies, the pair's separation)
   PairTerms terms(int i, int j, int u) const {
-    PairTerms p{};
+    PairTerms p = budget_terms(u);
     if constexpr (Instant) separation(x, y, i, j, box, p.dx, p.dy);
     p.fx = out[slot::fx][u];
     p.fy = out[slot::fy][u];
     p.sx = out[slot::sx][u];
     p.sy = out[slot::sy][u];
-    p.work = out[slot::work][u];
-    p.dn = out[slot::diss_normal][u];
-    p.dt = out[slot::diss_tangential][u];
-    p.ds = out[slot::diss_sliding][u];
     if constexpr (Instant) {
       p.xi = out[slot::xi][u];
       const double flags = out[slot::flags][u];
@@ -457,7 +479,8 @@ void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& 
                    const ContactLaw& law, const ForceOptions& opt, const Tail& tail) {
   using Team = Kokkos::TeamPolicy<ExecSpace>;
   const NewtonStripes<ExecSpace, Cumulative, Instant> c0(sys, list, box, law, opt, 0), c1(sys, list, box, law, opt, 1);
-  double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data();
+  double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data(), *pair_cumulative = sys.pair_cumulative.data();
+  const double* stripe_tally = list.stripe_tally.data();
   const int n = sys.n, pairs = list.stripes / 2;
   const auto region = [=](const typename Team::member_type& team) {
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, n), [&](const int i) {
@@ -469,8 +492,10 @@ void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& 
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c0(h); });
     team.team_barrier();
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c1(h); });
-    if (tail.chunks() == 0) return;
+    if (!Cumulative && tail.chunks() == 0) return;
     team.team_barrier();
+    if (Cumulative && team.team_rank() == 0)
+      NewtonStripes<ExecSpace, Cumulative, Instant>::add_stripe_tallies(stripe_tally, list.stripes, pair_cumulative);
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, tail.chunks()), [&](const int c) { tail.chunk(c); });
   };
   const int most = Team(1, 1).team_size_max(region, Kokkos::ParallelForTag());

@@ -66,6 +66,10 @@ struct NeighborList {
   static constexpr int slot_block = 256;
   int block_slots = 0;  // slot_block + capacity: room for the owner slots of any block
   Kokkos::View<double**, Kokkos::LayoutLeft, memory_space> slot_out;
+  // The newton kernel's cumulative pair tallies of one step, per stripe: stripe_tally(s, k) is the
+  // sum of tally k's terms over stripe s's owner slots in slot order (kernels/forces.hpp), which
+  // the near selection does not change (it leaves out exact zeros only).
+  Kokkos::View<double**, memory_space> stripe_tally;
 
   void allocate(int n) {
     count = Kokkos::View<int*, memory_space>("sheardem::Neighbor::count", n);
@@ -123,6 +127,8 @@ struct NeighborList {
       stripe_order = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_order", cells.particles.extent(0));
     Kokkos::deep_copy(stripe_order, cells.particles);
     stripe_offset = Kokkos::View<int*, memory_space>("sheardem::Neighbor::stripe_offset", stripes + 1);
+    if (stripe_tally.extent(0) != std::size_t(stripes))
+      stripe_tally = Kokkos::View<double**, memory_space>("sheardem::Neighbor::stripe_tally", stripes, tally::n_cumulative);
     auto off = stripe_offset;
     auto cell_off = cells.offset;
     const int S = stripes;

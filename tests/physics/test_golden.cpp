@@ -134,7 +134,10 @@ constexpr bool kPinned = SHEARDEM_EXACT_ARITHMETIC;  // off: the bits are the co
 constexpr bool kNewtonHere = default_force_kernel<Exec>() == ForceKernel::newton;
 constexpr const char* kNoNewton = "the newton kernel runs on host backends only";
 constexpr std::uint64_t kGatherState = 0x39ed5f0d59bff0f2ull, kGatherBudgetSerial = 0xc2a2a3a041e10d2eull;
-constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0x5eb941cd4128f858ull;
+// (The newton budget was 0x5eb941cd4128f858 while its cumulative tallies were summed per owner;
+// since they are summed per stripe, in slot order (forces.hpp), 0xae3fe2e013100fc4: the same terms
+// added in another order. Its state digest did not move.)
+constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0xae3fe2e013100fc4ull;
 
 // The run of one kernel against its recorded digests (the budget's on Serial only).
 void expect_golden(ForceKernel kernel, std::uint64_t state, std::uint64_t budget_serial) {
@@ -197,8 +200,9 @@ auto copy_of(const V& v) {
 }
 
 // The two shapes on one sheared state (same list, same springs): every pair term is the same
-// arithmetic, so the springs and the owners' tallies agree bitwise; the forces are the same
-// terms added in another order, so they agree to rounding.
+// arithmetic, so the springs and the owners' instant tallies agree bitwise; the forces are the
+// same terms added in another order, and so are the cumulative tallies (gather: per owner; newton:
+// per stripe, System::pair_cumulative), so they agree to rounding.
 TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   const Params p = test::deck(
@@ -213,21 +217,20 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   auto& sys = sim.system();
   auto& list = sim.neighbors();
   const auto sx0 = copy_of(list.spring_x), sy0 = copy_of(list.spring_y);
-  const auto cum0 = copy_of(sys.cumulative);
   const auto opt = ForceOptions::step(p.run.dt, p.shear.rate * p.run.dt, true, true);
   struct Result {
     decltype(copy_of(sys.fx)) fx, fy, tq;
     decltype(copy_of(list.spring_x)) sx, sy;
-    decltype(copy_of(sys.cumulative)) cum;
     decltype(copy_of(sys.instant)) ins;
+    Totals totals;
   };
   auto run = [&](ForceKernel k) {
     Kokkos::deep_copy(list.spring_x, sx0);
     Kokkos::deep_copy(list.spring_y, sy0);
-    Kokkos::deep_copy(sys.cumulative, cum0);
+    clear_cumulative(sys);
     compute_forces(sys, list, sim.box(), sim.law(), opt, k);
-    return Result{copy_of(sys.fx), copy_of(sys.fy), copy_of(sys.torque), copy_of(list.spring_x),
-                  copy_of(list.spring_y), copy_of(sys.cumulative), copy_of(sys.instant)};
+    return Result{copy_of(sys.fx),       copy_of(sys.fy),       copy_of(sys.torque), copy_of(list.spring_x),
+                  copy_of(list.spring_y), copy_of(sys.instant), reduce_totals(sys)};
   };
   const Result g = run(ForceKernel::gather), nw = run(ForceKernel::newton);
   double fmax = 0, tmax = 0, worst_f = 0, worst_t = 0;
@@ -236,7 +239,6 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
     tmax = std::max(tmax, std::abs(g.tq(i)));
     worst_f = std::max({worst_f, std::abs(g.fx(i) - nw.fx(i)), std::abs(g.fy(i) - nw.fy(i))});
     worst_t = std::max(worst_t, std::abs(g.tq(i) - nw.tq(i)));
-    for (int c = 0; c < int(g.cum.extent(1)); ++c) ASSERT_EQ(g.cum(i, c), nw.cum(i, c)) << "particle " << i;
     for (int c = 0; c < int(g.ins.extent(1)); ++c) ASSERT_EQ(g.ins(i, c), nw.ins(i, c)) << "particle " << i;
     for (int k = 0; k < int(g.sx.extent(1)); ++k) {
       ASSERT_EQ(g.sx(i, k), nw.sx(i, k));
@@ -245,6 +247,12 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   }
   ASSERT_GT(fmax, 0.0);
   EXPECT_LE(worst_f, 1e-13 * fmax);
+  const double gc[] = {g.totals.work, g.totals.diss_n, g.totals.diss_t, g.totals.diss_s};
+  const double nc[] = {nw.totals.work, nw.totals.diss_n, nw.totals.diss_t, nw.totals.diss_s};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NE(gc[k], 0.0) << "cumulative tally " << k;
+    EXPECT_NEAR(nc[k], gc[k], 1e-12 * std::abs(gc[k])) << "cumulative tally " << k;
+  }
   EXPECT_LE(worst_t, 1e-13 * tmax);
   RecordProperty("max_force_difference_over_max_force", std::to_string(worst_f / fmax));
 }
