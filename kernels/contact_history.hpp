@@ -25,6 +25,7 @@ struct ContactHistory {
 
   // list -> history rows
   void save(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) {
+    list.rows_current();
     if (count.extent(0) != std::size_t(sys.n)) allocate(sys.n);
     for (;;) {
       const int needed = save_pass(sys, list);
@@ -83,6 +84,7 @@ struct ContactHistory {
             ly(i, k) = vy;
           }
         });
+    list.rows_written();
   }
 
   // Move rows with their particles: row i of the result is row perm(i) of the input.

@@ -257,9 +257,9 @@ struct NewtonStripes {
   typename sys_t::template view<double**> cum, ins;
   Kokkos::View<int*, typename ExecSpace::memory_space> order, offset, begin;
   const double *x, *y, *vx, *vy, *w;  // the state
-  const int *si, *sj, *sq;                // the flat owner slots
+  const int *si, *sj;                     // the flat owner slots
   const double *sri, *srj;                // and their radii
-  double *lsx, *lsy;                      // the springs, in their rows
+  double *ssx, *ssy;                      // the flat slots' springs (NeighborList::slot_sx)
   double* out[slot::count];               // the slot scratch, one column per value
   double* stripe_tally;                   // (stripes, tally::n_cumulative), row-major
   Box box;
@@ -272,8 +272,8 @@ struct NewtonStripes {
       : fx(sys.fx), fy(sys.fy), tq(sys.torque), cum(sys.cumulative), ins(sys.instant), order(l.stripe_order),
         offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
         vy(sys.vy.data()), w(sys.omega.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
-        sq(l.slot_q.data()), sri(l.slot_ri.data()), srj(l.slot_rj.data()), lsx(l.spring_x.data()),
-        lsy(l.spring_y.data()), stripe_tally(l.stripe_tally.data()), box(b), law(cl), dt(opt.dt),
+        sri(l.slot_ri.data()), srj(l.slot_rj.data()), ssx(l.slot_sx.data()),
+        ssy(l.slot_sy.data()), stripe_tally(l.stripe_tally.data()), box(b), law(cl), dt(opt.dt),
         dgamma(opt.dgamma), colour(c), block_slots(l.block_slots) {
     for (int v = 0; v < slot::count; ++v) out[v] = &l.slot_out(0, v);
   }
@@ -332,11 +332,10 @@ struct NewtonStripes {
     // locals, so that the loop's stores cannot be taken to change them
     const double *__restrict x_ = x, *__restrict y_ = y, *__restrict vx_ = vx, *__restrict vy_ = vy;
     const double *__restrict w_ = w, *__restrict ri_ = sri, *__restrict rj_ = srj;
-    const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
-    const double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
+    const int *__restrict si_ = si, *__restrict sj_ = sj;
+    double *__restrict ssx_ = ssx, *__restrict ssy_ = ssy;  // (read and written in place)
     double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
     double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
-    double *__restrict osx = out[slot::sx] + row0, *__restrict osy = out[slot::sy] + row0;
     double *__restrict owork = out[slot::work] + row0, *__restrict odn = out[slot::diss_normal] + row0;
     double *__restrict odt = out[slot::diss_tangential] + row0, *__restrict ods = out[slot::diss_sliding] + row0;
     double *__restrict oxi = out[slot::xi] + row0, *__restrict oflags = out[slot::flags] + row0;
@@ -345,21 +344,21 @@ struct NewtonStripes {
     const double dt_ = dt, dgamma_ = dgamma;
 #pragma omp simd
     for (int t = t0; t < t1; ++t) {
-      const int i = si_[t], j = sj_[t], q = sq_[t];
+      const int i = si_[t], j = sj_[t];
       ContactInput in;
       separation(x_, y_, i, j, b, in.dx, in.dy);
       in.ri = ri_[t];  // (0.5 d_i, 0.5 d_j: neighbor_list.hpp)
       in.rj = rj_[t];
-      in.sx = lsx_[q];
-      in.sy = lsy_[q];
+      in.sx = ssx_[t];
+      in.sy = ssy_[t];
       in.dvx = (vx_[i] - vx_[j]) + b.rate * in.dy;
       in.dvy = vy_[i] - vy_[j];
       in.wi = w_[i];
       in.wj = w_[j];
       const ContactOutput c = cl.evaluate(in, dt_);
       const PairTerms p = PairTerms::of(in, c, dgamma_);
-      osx[t - t0] = c.sx;  // (a contiguous store; a scatter into the rows is slow on some CPUs)
-      osy[t - t0] = c.sy;
+      ssx_[t] = c.sx;
+      ssy_[t] = c.sy;
       ofx[t - t0] = c.fx;
       ofy[t - t0] = c.fy;
       oti[t - t0] = c.ti;
@@ -375,7 +374,7 @@ struct NewtonStripes {
     }
   }
 
-  // (b) particles [p0, p1) of the stripe order: springs back to the rows, the sums
+  // (b) particles [p0, p1) of the stripe order: the sums
   void sum(const int p0, const int p1, const int row0, double (&acc)[tally::n_cumulative]) const {
     const int shift = row0 - begin(p0);
     for (int p = p0; p < p1; ++p) {
@@ -383,16 +382,14 @@ struct NewtonStripes {
       double f_x = 0.0, f_y = 0.0, t = 0.0;
       OwnerTallies<false, Instant> tally;
       for (int u = begin(p); u < begin(p + 1); ++u) {
-        const int j = sj[u], q = sq[u], r = u + shift;
-        lsx[q] = out[slot::sx][r];
-        lsy[q] = out[slot::sy][r];
+        const int j = sj[u], r = u + shift;
         f_x += out[slot::fx][r];
         f_y += out[slot::fy][r];
         t += out[slot::ti][r];
         fx(j) -= out[slot::fx][r];
         fy(j) -= out[slot::fy][r];
         tq(j) += out[slot::tj][r];
-        const PairTerms pt = terms(i, j, r);
+        const PairTerms pt = terms(i, j, u, r);
         if constexpr (Instant) tally.add(pt, law);
         add_cumulative(pt, acc);
       }
@@ -411,20 +408,16 @@ struct NewtonStripes {
   // slot is not visited: adding its +0 sums would change no bit (forces and tallies start at +0
   // and only add, so none is -0).
   void sum_flat(const int t0, const int t1, const int row0, double (&acc)[tally::n_cumulative]) const {
-    const int *__restrict si_ = si, *__restrict sj_ = sj, *__restrict sq_ = sq;
+    const int *__restrict si_ = si, *__restrict sj_ = sj;
     double *__restrict fx_ = fx.data(), *__restrict fy_ = fy.data(), *__restrict tq_ = tq.data();
-    double *__restrict lsx_ = lsx, *__restrict lsy_ = lsy;
     const double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
     const double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
-    const double *__restrict osx = out[slot::sx] + row0, *__restrict osy = out[slot::sy] + row0;
     double base_x = 0.0, base_y = 0.0, base_t = 0.0, sum_x = 0.0, sum_y = 0.0, sum_t = 0.0;
     int prev = -1;
     for (int u = t0; u < t1; ++u) {
-      const int i = si_[u], j = sj_[u], q = sq_[u], r = u - t0;
+      const int i = si_[u], j = sj_[u], r = u - t0;
       const bool first = i != prev;
       prev = i;
-      lsx_[q] = osx[r];
-      lsy_[q] = osy[r];
       const double fxi = fx_[i], fyi = fy_[i], tqi = tq_[i];
       base_x = first ? fxi : base_x;
       base_y = first ? fyi : base_y;
@@ -452,14 +445,14 @@ struct NewtonStripes {
     return p;
   }
 
-  // scratch row u's PairTerms (and, for the instant tallies, the pair's separation)
-  PairTerms terms(int i, int j, int u) const {
+  // flat slot t's PairTerms, from scratch row u (and, for the instant tallies, the pair's separation)
+  PairTerms terms(int i, int j, int t, int u) const {
     PairTerms p = budget_terms(u);
     if constexpr (Instant) separation(x, y, i, j, box, p.dx, p.dy);
     p.fx = out[slot::fx][u];
     p.fy = out[slot::fy][u];
-    p.sx = out[slot::sx][u];
-    p.sy = out[slot::sy][u];
+    p.sx = ssx[t];
+    p.sy = ssy[t];
     if constexpr (Instant) {
       p.xi = out[slot::xi][u];
       const double flags = out[slot::flags][u];
@@ -511,11 +504,15 @@ void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpac
   if constexpr (host) {
     if (kernel == ForceKernel::newton && list.stripes >= 2) {
       if (!list.slots) throw std::logic_error("sheardem: the newton kernel needs a list built with slots");
+      list.slots_current();
       newton_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt, tail);
+      list.slots_written();
       return;
     }
   }
+  list.rows_current();
   compute_pair_forces<ExecSpace, Cumulative, Instant>(sys, list, box, law, opt);
+  list.rows_written();
   gather_pair_forces(sys, list);
   tail.launch();
 }

@@ -22,10 +22,10 @@
 namespace sheardem {
 
 // The columns of the newton kernel's slot scratch (NeighborList::slot_out, kernels/forces.hpp):
-// the pair's force and torques, the new spring, the budget's terms, and for the instant tallies the
-// overlap and flags (1 touching, 2 sliding).
+// the pair's force and torques, the budget's terms, and for the instant tallies the overlap and
+// flags (1 touching, 2 sliding). (The new spring goes to the slot's stream, slot_sx / slot_sy.)
 namespace slot {
-enum : int { fx, fy, ti, tj, sx, sy, work, diss_normal, diss_tangential, diss_sliding, xi, flags, count };
+enum : int { fx, fy, ti, tj, work, diss_normal, diss_tangential, diss_sliding, xi, flags, count };
 }
 
 template <class ExecSpace>
@@ -56,6 +56,14 @@ struct NeighborList {
   // closed its gap (stages/simulation.hpp: the travel since the selection).
   Kokkos::View<int*, memory_space> owned_begin, slot_i, slot_j, slot_q;
   Kokkos::View<double*, memory_space> slot_ri, slot_rj;  // the pair's radii (read in one stream, not gathered)
+  // The flat slots' springs, in slot order (slot_sx(t), slot_sy(t): slot t's), so that the newton
+  // kernel reads and writes them as streams rather than gathering and scattering the rows. Which
+  // copy is current is `springs_at`: the kernels bring the one they use up to date themselves
+  // (newton the stream, gather the rows); code that reads the rows calls rows_current() first,
+  // code that writes them calls rows_written() after (ContactHistory, the checkpoint, tests).
+  Kokkos::View<double*, memory_space> slot_sx, slot_sy;
+  enum class SpringsAt { both, slots, rows };  // (slots / rows: only that copy is current)
+  mutable SpringsAt springs_at = SpringsAt::rows;  // (mutable: the kernels take the list as const)
   double near_margin = std::numeric_limits<double>::infinity();
   int flat_held = 0;  // the flat slots in use: owned_begin(n), read back once per flattening
   // What the law leaves for the sums, one block of about slot_block slots at a time: stripe pair h
@@ -87,6 +95,7 @@ struct NeighborList {
   // Pairs with |r_ij| < r_i + r_j + skin. Springs are left zero (ContactHistory restores them).
   void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
     const int n = sys.n;
+    springs_at = SpringsAt::rows;  // (the old slots' springs belong to the old rows: saved before, or lost)
     stripes = stripe_count(cells.nc);
     if (count.extent(0) != std::size_t(n) || reverse.extent(1) != std::size_t(with_shares() ? capacity : 0))
       allocate(n);
@@ -163,8 +172,47 @@ struct NeighborList {
     flatten_owned_slots(sys, NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin, all});
   }
 
+  // The springs' rows up to date (the stream's values stored into them where it is the current copy).
+  void rows_current() const {
+    if (springs_at == SpringsAt::slots) copy_slot_springs(true);
+    if (springs_at != SpringsAt::rows) springs_at = SpringsAt::both;
+  }
+  // The flat slots' stream up to date (loaded from the rows where they are the current copy).
+  void slots_current() const {
+    if (springs_at != SpringsAt::rows) return;
+    if (with_flat_slots()) copy_slot_springs(false);
+    springs_at = SpringsAt::both;
+  }
+  // After a write to the rows (or, by the newton kernel, to the stream): only that copy is current.
+  void rows_written() const { springs_at = SpringsAt::rows; }
+  void slots_written() const { springs_at = SpringsAt::slots; }
+
+  // (public: CUDA's extended lambdas may not sit in private member functions)
+  // to_rows: stream -> rows; else rows -> stream (over the flat slots in use)
+  void copy_slot_springs(bool to_rows) const {
+    auto si = slot_i;
+    auto sq = slot_q;
+    auto lx = spring_x;
+    auto ly = spring_y;
+    auto ssx = slot_sx;
+    auto ssy = slot_sy;
+    const int cap = capacity;
+    Kokkos::parallel_for(
+        "sheardem::Neighbor::slot_springs", Kokkos::RangePolicy<ExecSpace>(0, flat_held), KOKKOS_LAMBDA(const int t) {
+          const int i = si(t), k = sq(t) - i * cap;
+          if (to_rows) {
+            lx(i, k) = ssx(t);
+            ly(i, k) = ssy(t);
+          } else {
+            ssx(t) = lx(i, k);
+            ssy(t) = ly(i, k);
+          }
+        });
+  }
+
   // (public: CUDA's extended lambdas may not sit in private member functions)
   void flatten_owned_slots(const System<ExecSpace>& sys, const NearSlot& near) {
+    rows_current();  // (the near test reads the rows' springs)
     near_margin = near.margin;
     const int n = int(stripe_order.extent(0));
     auto order = stripe_order;
@@ -194,6 +242,8 @@ struct NeighborList {
       slot_q = make("sheardem::Neighbor::slot_q");
       slot_ri = make_real("sheardem::Neighbor::slot_ri");
       slot_rj = make_real("sheardem::Neighbor::slot_rj");
+      slot_sx = make_real("sheardem::Neighbor::slot_sx");
+      slot_sy = make_real("sheardem::Neighbor::slot_sy");
     }
     block_slots = slot_block + capacity;
     const std::size_t rows = std::size_t(stripes / 2) * std::size_t(block_slots);
@@ -204,6 +254,10 @@ struct NeighborList {
     auto sq = slot_q;
     auto ri = slot_ri;
     auto rj = slot_rj;
+    auto ssx = slot_sx;
+    auto ssy = slot_sy;
+    auto lx = spring_x;
+    auto ly = spring_y;
     auto d = sys.diameter;
     const int cap = capacity;
     Kokkos::parallel_for(
@@ -217,9 +271,12 @@ struct NeighborList {
             sq(t) = i * cap + k;
             ri(t) = 0.5 * d(i);
             rj(t) = 0.5 * d(nb(i, k));
+            ssx(t) = lx(i, k);
+            ssy(t) = ly(i, k);
             ++t;
           }
         });
+    springs_at = SpringsAt::both;
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)

@@ -73,6 +73,7 @@ io::Checkpoint make_checkpoint(Simulation<ExecSpace>& sim, const std::string& de
   });
   // springs of the current list, keyed by global ids
   auto& list = sim.neighbors();
+  list.rows_current();
   auto cnt = host_copy(list.count);
   auto nb = host_copy(list.neighbors);
   auto lx = host_copy(list.spring_x);

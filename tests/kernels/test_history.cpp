@@ -26,6 +26,7 @@ using Springs = std::map<std::pair<std::uint64_t, std::uint64_t>, std::array<dou
 
 Springs springs_by_pair(Simulation<Exec>& sim) {
   const auto& list = sim.neighbors();
+  list.rows_current();
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.system().id);
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
   auto half = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.first_owned);

@@ -49,6 +49,7 @@ std::uint64_t digest(Simulation<Exec>& sim) {
   }
   // springs by pair of ids (owner first), wherever the list keeps them
   auto& list = sim.neighbors();
+  list.rows_current();  // (the newton kernel's are in the flat slots' stream)
   auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
   auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbors);
   auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_x);
@@ -227,8 +228,10 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   auto run = [&](ForceKernel k) {
     Kokkos::deep_copy(list.spring_x, sx0);
     Kokkos::deep_copy(list.spring_y, sy0);
+    list.rows_written();
     clear_cumulative(sys);
     compute_forces(sys, list, sim.box(), sim.law(), opt, k);
+    list.rows_current();
     return Result{copy_of(sys.fx),       copy_of(sys.fy),       copy_of(sys.torque), copy_of(list.spring_x),
                   copy_of(list.spring_y), copy_of(sys.instant), reduce_totals(sys)};
   };
