@@ -464,8 +464,9 @@ struct NewtonStripes {
 };
 
 // newton in one parallel region: a team of every host thread clears F and T, then runs the
-// stripes of colour 0, then those of colour 1, then the tail, with team barriers between (one
-// fork/join per call instead of four). A stripe's work does not depend on the thread
+// stripes of colour 0, then those of colour 1, then (one thread) adds the stripes' budget tallies
+// to the system's and (all) run the tail, with team barriers between (one fork/join per call
+// instead of four). A stripe's work does not depend on the thread
 // that runs it, so the bits do not either.
 template <class ExecSpace, bool Cumulative, bool Instant, class Tail>
 void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
@@ -474,7 +475,7 @@ void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& 
   const NewtonStripes<ExecSpace, Cumulative, Instant> c0(sys, list, box, law, opt, 0), c1(sys, list, box, law, opt, 1);
   double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data(), *pair_cumulative = sys.pair_cumulative.data();
   const double* stripe_tally = list.stripe_tally.data();
-  const int n = sys.n, pairs = list.stripes / 2;
+  const int n = sys.n, stripes = list.stripes, pairs = stripes / 2;
   const auto region = [=](const typename Team::member_type& team) {
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, n), [&](const int i) {
       fx[i] = 0.0;
@@ -488,7 +489,7 @@ void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& 
     if (!Cumulative && tail.chunks() == 0) return;
     team.team_barrier();
     if (Cumulative && team.team_rank() == 0)
-      NewtonStripes<ExecSpace, Cumulative, Instant>::add_stripe_tallies(stripe_tally, list.stripes, pair_cumulative);
+      NewtonStripes<ExecSpace, Cumulative, Instant>::add_stripe_tallies(stripe_tally, stripes, pair_cumulative);
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, tail.chunks()), [&](const int c) { tail.chunk(c); });
   };
   const int most = Team(1, 1).team_size_max(region, Kokkos::ParallelForTag());
