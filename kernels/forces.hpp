@@ -113,6 +113,10 @@ struct OwnerTallies {
     if constexpr (Cumulative) {
       for (int k = 0; k < tally::n_cumulative; ++k) cum(i, k) += c[k];
     }
+    write_instant(i, ins);
+  }
+  template <class Ins>
+  KOKKOS_INLINE_FUNCTION void write_instant(int i, const Ins& ins) const {
     if constexpr (Instant) {
       ins(i, tally::pxx) = pxx;
       ins(i, tally::pxy) = pxy;
@@ -254,7 +258,7 @@ template <class ExecSpace, bool Cumulative, bool Instant>
 struct NewtonStripes {
   using sys_t = System<ExecSpace>;
   typename sys_t::template view<double*> fx, fy, tq;
-  typename sys_t::template view<double**> cum, ins;
+  typename sys_t::template view<double**> ins;
   Kokkos::View<int*, typename ExecSpace::memory_space> order, offset, begin;
   const double *x, *y, *vx, *vy, *w;  // the state
   const int *si, *sj;                     // the flat owner slots
@@ -269,7 +273,7 @@ struct NewtonStripes {
 
   NewtonStripes(const sys_t& sys, const NeighborList<ExecSpace>& l, const Box& b, const ContactLaw& cl,
                 const ForceOptions& opt, int c)
-      : fx(sys.fx), fy(sys.fy), tq(sys.torque), cum(sys.cumulative), ins(sys.instant), order(l.stripe_order),
+      : fx(sys.fx), fy(sys.fy), tq(sys.torque), ins(sys.instant), order(l.stripe_order),
         offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
         vy(sys.vy.data()), w(sys.omega.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
         sri(l.slot_ri.data()), srj(l.slot_rj.data()), ssx(l.slot_sx.data()),
@@ -396,7 +400,7 @@ struct NewtonStripes {
       fx(i) += f_x;
       fy(i) += f_y;
       tq(i) += t;
-      tally.write(i, cum, ins);
+      tally.write_instant(i, ins);  // (the cumulative ones go to the stripe's sums)
     }
   }
 

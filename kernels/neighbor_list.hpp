@@ -254,10 +254,6 @@ struct NeighborList {
     auto sq = slot_q;
     auto ri = slot_ri;
     auto rj = slot_rj;
-    auto ssx = slot_sx;
-    auto ssy = slot_sy;
-    auto lx = spring_x;
-    auto ly = spring_y;
     auto d = sys.diameter;
     const int cap = capacity;
     Kokkos::parallel_for(
@@ -271,11 +267,10 @@ struct NeighborList {
             sq(t) = i * cap + k;
             ri(t) = 0.5 * d(i);
             rj(t) = 0.5 * d(nb(i, k));
-            ssx(t) = lx(i, k);
-            ssy(t) = ly(i, k);
             ++t;
           }
         });
+    copy_slot_springs(false);  // the new slots' springs from the rows (current above)
     springs_at = SpringsAt::both;
   }
 

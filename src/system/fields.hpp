@@ -11,8 +11,9 @@ namespace sheardem {
 // Per-particle accumulators written by the force kernel (each pair adds its whole value to its
 // owner, the lower index, so sums over particles are sums over pairs).
 namespace tally {
-// cumulative since the last flush (every step); the newton force kernel sums its pairs' per stripe
-// instead (System::pair_cumulative), the per-particle rows keep the gather kernel's and the kicks'
+// cumulative since the last flush (every step). The per-particle rows hold the gather force
+// kernel's pairs (at their owner) and the kicks' SLLOD work; the newton force kernel sums its pairs
+// per stripe instead (System::pair_cumulative).
 enum Cumulative : int { shear_work = 0, diss_normal, diss_tangential, diss_sliding, n_cumulative };
 // instantaneous, written on tally steps only
 enum Instant : int {
