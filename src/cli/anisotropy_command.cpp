@@ -22,6 +22,7 @@ namespace {
 struct AnisotropyArgs {
   std::string file, map = "/map/E", kx = "/grid/kx", ky = "/grid/ky";
   double knot_spacing = 1.0;
+  std::vector<double> band_edges = {spectrum::kDefaultBandEdges[0], spectrum::kDefaultBandEdges[1]};
 };
 
 // Lattice indices n = k / dk of an axis (dk its smallest positive spacing); throws when the axis
@@ -65,16 +66,33 @@ int run_anisotropy(const AnisotropyArgs& a) {
     const double d = std::fabs(kx[i] - kx[i - 1]);
     if (d > 0 && (spacing == 0 || d < spacing)) spacing = d;
   }
+  // the bands (anisotropy.hpp): index, the fit's se, the knot systematic; then the anisotropy length
+  const auto bands = spectrum::standard_bands(a.band_edges[0], a.band_edges[1], spacing, fit.shells);
+  std::string band_json;
+  for (const auto& b : bands) {
+    const auto i = spectrum::band_index(fit, b);
+    const double syst = b.empty() ? std::nan("") : ks.of(fit, [&](const spectrum::AnisotropyFit& g) {
+      return spectrum::band_index(g, b).A;
+    });
+    band_json += fmt::format("{}\"{}\": {{\"A\": {}, \"A_se\": {}, \"systematic\": {}, \"k_min\": {}, \"k_max\": {}, "
+                             "\"shells\": [{}, {}]}}",
+                             band_json.empty() ? "" : ", ", b.name, num(i.A), num(i.se), num(syst), num(b.k_min),
+                             num(std::isfinite(b.k_max) ? b.k_max : fit.shells * spacing), b.first, b.last);
+  }
+  const double k_half = spectrum::anisotropy_half_k(fit, bands[1], spacing);
+  const double k_half_syst =
+      ks.of(fit, [&](const spectrum::AnisotropyFit& g) { return spectrum::anisotropy_half_k(g, bands[1], spacing); });
   std::string shells;
   for (int j = 1; j <= fit.shells; ++j)
     shells += fmt::format("{}{{\"j\": {}, \"k\": {}, \"A\": {}, \"A_se\": {}}}", j > 1 ? ", " : "", j,
                           num(j * spacing), num(fit.A[j - 1]), num(fit.A_se[j - 1]));
   std::printf(
       "{\"file\": \"%s\", \"map\": \"%s\", \"method\": \"spline-log-fit\", \"knot_spacing\": %s, \"n_bins\": %d, "
-      "\"shells\": [%s], \"index_j1\": {\"A\": %s, \"se\": %s}, \"index_j3\": {\"A\": %s, \"se\": %s}, "
+      "\"shells\": [%s], \"bands\": {%s}, \"k_half\": %s, \"k_half_systematic\": %s, \"index_j1\": {\"A\": %s, \"se\": %s}, \"index_j3\": {\"A\": %s, \"se\": %s}, "
       "\"index_j3_h07\": %s, \"index_j3_h14\": %s, \"systematic\": %s, \"cross_check\": {\"A\": %s, \"se\": %s}, "
       "\"converged\": %s}\n",
-      a.file.c_str(), a.map.c_str(), num(a.knot_spacing).c_str(), fit.n_bins, shells.c_str(),
+      a.file.c_str(), a.map.c_str(), num(a.knot_spacing).c_str(), fit.n_bins, shells.c_str(), band_json.c_str(),
+      num(k_half).c_str(), num(k_half_syst).c_str(),
       num(fit.index_j1.A).c_str(), num(fit.index_j1.se).c_str(), num(fit.index_j3.A).c_str(),
       num(fit.index_j3.se).c_str(), num(ks.index_h07).c_str(), num(ks.index_h14).c_str(), num(ks.systematic).c_str(),
       num(cross.A).c_str(), num(cross.se).c_str(), fit.converged ? "true" : "false");
@@ -92,10 +110,13 @@ Command add_anisotropy_command(CLI::App& parent) {
   c.app->add_option("--kx", args->kx, "its k_x axis (default /grid/kx)");
   c.app->add_option("--ky", args->ky, "its k_y axis (default /grid/ky)");
   c.app->add_option("--knot-spacing", args->knot_spacing, "spline knot spacing in ln|n| (default 1)");
+  c.app->add_option("--band-edges", args->band_edges, "two k d_m edges e0 e1 of the bands (default 0.5 1.5)")
+      ->expected(2);
   c.run = [args] {
     try {
       if (!(args->knot_spacing > 0) || !(args->knot_spacing <= 10))
         throw std::invalid_argument(fmt::format("--knot-spacing = {}: allowed 0 < h <= 10", args->knot_spacing));
+      static_cast<void>(spectrum::standard_bands(args->band_edges[0], args->band_edges[1], 1.0, 1));
       return run_anisotropy(*args);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "sheardem anisotropy: %s\n", e.what());

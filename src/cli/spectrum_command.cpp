@@ -27,6 +27,7 @@ struct SpectrumArgs {
   double mass = 1.0;
   double strain_min = -1, strain_max = -1;
   bool quiet = false;
+  std::vector<double> band_edges = {0.5, 1.5};
 };
 
 // The options as the stage's request (the parsing is here, the stage is src/spectrum/from_files).
@@ -44,6 +45,8 @@ int run_spectrum(const SpectrumArgs& a, const std::string& command_line) {
   r.strain_max = a.strain_max;
   r.source = command_line;
   r.quiet = a.quiet;
+  r.band_edges[0] = a.band_edges[0];
+  r.band_edges[1] = a.band_edges[1];
   const spectrum::FilesResult res = spectrum::spectrum_from_files(r);
   if (!a.quiet) spectrum::print_spectrum_report(stdout, r, res);
   return 0;
@@ -67,6 +70,8 @@ Command add_spectrum_command(CLI::App& parent) {
   c.app->add_option("--strain-min", args->strain_min, "skip snapshots below this strain");
   c.app->add_option("--strain-max", args->strain_max, "skip snapshots above this strain");
   c.app->add_flag("--quiet", args->quiet, "no table on stdout");
+  c.app->add_option("--band-edges", args->band_edges, "two k d_m edges e0 e1 of the anisotropy bands (default 0.5 1.5)")
+      ->expected(2);
   c.run = [args] {
     std::string line = "sheardem spectrum";
     for (const auto& f : args->files) line += " " + f;
@@ -74,6 +79,7 @@ Command add_spectrum_command(CLI::App& parent) {
       if (!(args->tol > 0 && args->tol < 1)) throw std::invalid_argument("--tol must be in (0, 1)");
       if (!(args->mass > 0)) throw std::invalid_argument("--mass must be > 0");
       if (args->grid < 4 || args->grid % 2) throw std::invalid_argument("--grid must be even and >= 4");
+      static_cast<void>(spectrum::standard_bands(args->band_edges[0], args->band_edges[1], 1.0, 1));  // --band-edges
       return run_spectrum(*args, line + " --grid " + std::to_string(args->grid) + " --method " + args->method);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "sheardem spectrum: %s\n", e.what());

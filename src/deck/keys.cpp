@@ -203,6 +203,8 @@ SectionKeys spectrum_keys() {
       .real("strain_max", &Q::strain_max, at_least(0), "last strain sampled")
       .integer("every", &Q::every, at_least(0), "steps between samples")
       .text("file", &Q::file, {}, "output file in output.dir")
+      .reals("band_edges", &Q::band_edges, above(0),
+             "two k d_m edges e0 < e1 of the anisotropy bands: large < e0 <= meso < e1 <= grain")
       .done();
 }
 

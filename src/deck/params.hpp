@@ -70,6 +70,7 @@ struct SpectrumParams {
   double strain_max = 2.0;
   std::int64_t every = 0;      // steps between samples; 0: auto (~100 samples in the window)
   std::string file = "spectrum.h5";  // written into output.dir
+  std::vector<double> band_edges = {0.5, 1.5};  // k d_m: large < e0 <= meso < e1 <= grain
 };
 // [theory]: TheoryParams here (theory stage)
 // The continuum-model closure and k-grid of `sheardem theory` (docs/theory.md). phi0, eps and

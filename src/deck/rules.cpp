@@ -127,6 +127,9 @@ void spectrum_rules(const Section& s, Params& p) {
     if (!(n <= 4096)) s.fail("k_max", fmt::format("needs a grid of {} > 4096 points per axis", n), "k_max <= 2048 (2 pi / L)");
     q.grid = std::max<std::int64_t>(4, static_cast<std::int64_t>(n));
   }
+  if (q.band_edges.size() != 2 || !(q.band_edges[0] < q.band_edges[1]))
+    s.fail("band_edges", "must be two increasing wave numbers (k d_m)",
+           "[e0, e1] with 0 < e0 < e1 (default [0.5, 1.5])");
   if (q.strain_max < q.strain_min)
     s.fail("strain_max", fmt::format("below strain_min = {}", q.strain_min), "strain_max >= strain_min");
   if (q.every == 0) {

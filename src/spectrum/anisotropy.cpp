@@ -230,12 +230,16 @@ LatticeMap half_plane_bins(const std::vector<double>& E, int grid, const std::ve
   return half_plane_bins(E, idx, idx, row_shift);
 }
 
-Index weighted_index(const AnisotropyFit& f, int first) {
+Index weighted_index(const AnisotropyFit& f, int first) { return shell_range_index(f, first, f.shells); }
+
+Index shell_range_index(const AnisotropyFit& f, int first, int last) {
   const int J = f.shells;
-  if (first > J) return {kNaN, kNaN};
+  first = std::max(first, 1);
+  last = std::min(last, J);
+  if (first > last) return {kNaN, kNaN};
   std::vector<double> w(J, 0.0);
   double sw = 0;
-  for (int j = first; j <= J; ++j) {
+  for (int j = first; j <= last; ++j) {
     const double c = f.cov_unit[std::size_t(j - 1) * J + (j - 1)];
     w[j - 1] = c > 0 ? 1.0 / c : 0.0;
     sw += w[j - 1];
@@ -323,13 +327,68 @@ AnisotropyFit fit_anisotropy(const LatticeMap& map, const FitOptions& o) {
   return f;
 }
 
+std::vector<Band> standard_bands(double e0, double e1, double dk, int shells) {
+  if (!(std::isfinite(e0) && std::isfinite(e1) && e0 > 0 && e1 > e0))
+    throw std::invalid_argument(
+        fmt::format("band edges [{}, {}]: allowed 0 < e0 < e1 (k d_m; finite)", e0, e1));
+  if (!(dk > 0)) throw std::invalid_argument("bands: the shell spacing dk must be > 0");
+  // the shells j with lo <= j dk < hi (a relative 1e-9 so that an edge on a shell counts it above)
+  auto range = [&](const char* name, double lo, double hi) {
+    Band b;
+    b.name = name;
+    b.k_min = lo;
+    b.k_max = hi;
+    b.first = std::max(1, int(std::ceil(lo / dk * (1 - 1e-9))));
+    b.last = std::isfinite(hi) ? int(std::ceil(hi / dk * (1 - 1e-9))) - 1 : shells;
+    b.last = std::min(b.last, shells);
+    return b;
+  };
+  Band box;
+  box.name = "box";
+  box.k_min = dk;
+  box.k_max = 2 * dk;
+  box.first = 1;
+  box.last = std::min(2, shells);
+  return {box, range("large", 0.0, e0), range("meso", e0, e1),
+          range("grain", e1, std::numeric_limits<double>::infinity())};
+}
+
+Index band_index(const AnisotropyFit& f, const Band& b) {
+  return b.empty() ? Index{kNaN, kNaN} : shell_range_index(f, b.first, b.last);
+}
+
+double anisotropy_half_k(const AnisotropyFit& f, const Band& large, double dk) {
+  const double A_large = band_index(f, large).A;
+  if (!(A_large > 0) || large.empty()) return kNaN;
+  const int J = f.shells;
+  auto smoothed = [&](int j) {
+    const int w = std::max(1, int(0.3 * j));
+    return shell_range_index(f, j - w, j + w).A;
+  };
+  const double half = 0.5 * A_large;
+  double prev = smoothed(large.first);
+  if (!(prev >= half)) return large.first * dk;  // already below half at the band's first shell
+  for (int j = large.first + 1; j <= J; ++j) {
+    const double cur = smoothed(j);
+    if (!std::isfinite(cur)) continue;
+    if (cur < half) {
+      const double t = (prev - half) / (prev - cur);  // linear in k between shells j - 1 and j
+      return (j - 1 + t) * dk;
+    }
+    prev = cur;
+  }
+  return kNaN;
+}
+
 KnotSystematic knot_systematic(const LatticeMap& map, double index, const FitOptions& o) {
   FitOptions a = o, b = o;
   a.knot_spacing = 0.7 * o.knot_spacing;
   b.knot_spacing = 1.4 * o.knot_spacing;
   KnotSystematic k;
-  k.index_h07 = fit_anisotropy(map, a).index_j3.A;
-  k.index_h14 = fit_anisotropy(map, b).index_j3.A;
+  k.fit_h07 = fit_anisotropy(map, a);
+  k.fit_h14 = fit_anisotropy(map, b);
+  k.index_h07 = k.fit_h07.index_j3.A;
+  k.index_h14 = k.fit_h14.index_j3.A;
   k.systematic = std::max(std::fabs(k.index_h07 - index), std::fabs(k.index_h14 - index));
   return k;
 }

@@ -13,6 +13,8 @@
 // halving (1 + A c > 0.05, residual never grows). Covariance s^2 (J^T J)^-1, s^2 = |r|^2 / dof.
 // The index over shells j >= j0 is A = sum w_j A_j, w_j ~ 1 / C_jj, se^2 = w^T C w.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -75,10 +77,43 @@ AnisotropyFit fit_anisotropy(const LatticeMap& map, const FitOptions& o = {});
 // The index over shells >= first of a fit (weights 1 / C_jj).
 Index weighted_index(const AnisotropyFit& f, int first);
 
+// The index over the shells first..last (weights 1 / C_jj; NaN when the range holds no shell).
+Index shell_range_index(const AnisotropyFit& f, int first, int last);
+
+// Bands of wave number in units of 1 / d_m (docs/spectrum.md, "Bands"): a band holds the shells j
+// (k_j = j dk) with k_min <= k_j < k_max, and its index is the inverse-variance mean of their A_j
+// (weights 1 / C_jj, the same as the j >= 3 index). The project's bands, from two edges e0 < e1
+// (deck key spectrum.band_edges, default 0.5 and 1.5):
+//   box   shells 1 and 2 (k = dk, 2 dk: the box scale, whatever L),
+//   large k d_m < e0   (the paper's cross, Fig. 2 (a); its verdict is the headline),
+//   meso  e0 <= k d_m < e1,
+//   grain k d_m >= e1  (to the last full shell).
+struct Band {
+  std::string name;
+  double k_min = 0, k_max = 0;  // the range asked for, in 1 / d_m (box: dk and 2 dk)
+  int first = 1, last = 0;      // its shells; last < first: the map holds none
+  bool empty() const { return last < first; }
+};
+inline constexpr double kDefaultBandEdges[2] = {0.5, 1.5};
+// Throws std::invalid_argument unless 0 < e0 < e1 (finite).
+std::vector<Band> standard_bands(double e0, double e1, double dk, int shells);
+Index band_index(const AnisotropyFit& f, const Band& b);
+
+// The anisotropy length: the wave number k_half at which A(k) falls to half the large-band index,
+// from A(k) smoothed over neighbouring shells (inverse-variance mean over |i - j| <= max(1, 0.3 j)),
+// searched upward from the large band's first shell and interpolated linearly in k between the
+// last shell above half and the first below. NaN when the large-band index is not positive or A(k)
+// never falls to half within the map.
+double anisotropy_half_k(const AnisotropyFit& f, const Band& large, double dk);
+
 // The knot-spacing systematic of the j >= 3 index: refits with h * 0.7 and h * 1.4, and the larger
-// difference to `index` (the index at h).
+// difference to `index` (the index at h). The two refits are kept (the bands' systematics).
 struct KnotSystematic {
   double index_h07 = 0, index_h14 = 0, systematic = 0;
+  AnisotropyFit fit_h07, fit_h14;
+  // the larger difference of a quantity q(fit) between the refits and the fit at h
+  template <class Q>
+  double of(const AnisotropyFit& at_h, Q q) const;
 };
 KnotSystematic knot_systematic(const LatticeMap& map, double index, const FitOptions& o = {});
 
@@ -86,5 +121,11 @@ KnotSystematic knot_systematic(const LatticeMap& map, double index, const FitOpt
 // least two different cos 4 theta: ln E_i = alpha_group + ln(1 + A cos 4 t_i), one A. NaN (and
 // se NaN) when there is no such group.
 Index equal_radius_index(const LatticeMap& map, int first_shell = 5);
+
+template <class Q>
+double KnotSystematic::of(const AnisotropyFit& at_h, Q q) const {
+  const double a = q(at_h), b = q(fit_h07), c = q(fit_h14);
+  return std::max(std::abs(b - a), std::abs(c - a));
+}
 
 }  // namespace sheardem::spectrum

@@ -67,6 +67,8 @@ FilesResult spectrum_from_files(const FilesRequest& r) {
         o.tolerance = r.tolerance;
         o.method = r.method;
         o.grid = res.grid;
+        o.band_edges[0] = r.band_edges[0];
+        o.band_edges[1] = r.band_edges[1];
         acc = std::make_unique<SpectrumAccumulator<Exec>>(res.n, res.L, r.mass, o);
       }
       if (f.size() != res.n || std::fabs(f.L - res.L) > 1e-12 * res.L)
@@ -98,8 +100,15 @@ void print_spectrum_report(std::FILE* out, const FilesRequest& r, const FilesRes
   const SpectrumSummary sum = s.summary();  // computed again after write(): cheap
   const auto& an = sum.anisotropy;
   const auto& er = sum.errors;
+  std::fprintf(out, "\n# anisotropy by band (cos 4 theta amplitude of E(k), lattice-unbiased fit; k in 1/d_m):");
+  for (const auto& b : an.bands)
+    std::fprintf(out, "\n#   %-5s k %.3g-%.3g (shells %d-%d): A = %.4f +- %.4f (fit %.4f, jackknife %.4f; knot systematic %.4f)",
+                 b.band.name.c_str(), b.band.k_min, std::isfinite(b.band.k_max) ? b.band.k_max : 2.0 * kPi / L * an.shells,
+                 b.band.first, b.band.last, b.index.A, b.index.se, b.se_fit, b.se_jackknife, b.systematic);
+  std::fprintf(out, "\n# anisotropy length: A(k) falls to half the large band's at k_half = %.4g +- %.2g (knot systematic %.2g)",
+               an.k_half.A, an.k_half.se, an.k_half_systematic);
   std::fprintf(out,
-               "\n# anisotropy A (lattice-unbiased fit, shells >= 3): %.4f +- %.4f (fit %.4f, jackknife %.4f; "
+               "\n# grain-weighted index (all shells >= 3, weights 1/var: dominated by large k): %.4f +- %.4f (fit %.4f, jackknife %.4f; "
                "knot-spacing systematic %.4f); shells >= 1: %.4f +- %.4f; equal-|n| cross-check (shells >= 5): "
                "%.4f +- %.4f; legacy 2<E cos4t>/<E> (biased): %.4f",
                an.index_j3.A, an.index_j3.se, an.index_j3_se_fit, an.index_j3_se_jackknife, an.systematic,

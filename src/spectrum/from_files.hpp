@@ -23,6 +23,7 @@ struct FilesRequest {
   double strain_min = -1, strain_max = -1;  // < 0: no bound; frames of unknown strain always count
   std::string source;                  // the command line, written to the file's `source`
   bool quiet = false;                  // no "removed mean flow" line per LAMMPS frame on stderr
+  double band_edges[2] = {kDefaultBandEdges[0], kDefaultBandEdges[1]};  // k d_m (anisotropy.hpp)
 };
 
 struct FilesResult {

@@ -30,6 +30,7 @@ struct Options {
   Method method = Method::fast;
   double tolerance = 1e-6;     // fast path
   int check_modes = 16;        // fast path: modes re-done by the direct sum per sample (0: none)
+  double band_edges[2] = {kDefaultBandEdges[0], kDefaultBandEdges[1]};  // k d_m (anisotropy.hpp)
 };
 
 template <class ExecSpace>
@@ -193,7 +194,9 @@ class SpectrumAccumulator {
  public:
   SpectrumAccumulator(int n_particles, double L, double mass, const Options& o)
       : n_(n_particles), L_(L), mass_(mass), opt_(o), transform_(n_particles, L, o),
-        stats_(o.grid, L, mass, n_particles) {}
+        stats_(o.grid, L, mass, n_particles) {
+    stats_.set_band_edges(o.band_edges[0], o.band_edges[1]);
+  }
 
   // Views of positions in [0, L)^2 (or any LE image) and nonaffine velocities.
   template <class V>
@@ -249,6 +252,8 @@ inline Options options_from(const SpectrumParams& p) {
   o.grid = int(p.grid);
   o.method = p.method == "exact" ? Method::exact : Method::fast;
   o.tolerance = p.tolerance;
+  o.band_edges[0] = p.band_edges.at(0);
+  o.band_edges[1] = p.band_edges.at(1);
   return o;
 }
 

@@ -2,6 +2,8 @@
 // with block-jackknife errors, checkpoints. The HDF5 layout is statistics_write.cpp.
 #include "spectrum/statistics.hpp"
 
+#include "core/constants.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -180,9 +182,10 @@ std::vector<double> part(const std::vector<double>& v, std::size_t off, std::siz
 }
 
 // The fit's values with their errors: each quoted error the larger of the fit's and the
-// jackknife's (jse from `off`: A_j, then index_j1, index_j3); the knot systematic, the cross-check.
+// jackknife's (jse from `off`: A_j, then index_j1, index_j3, the bands, k_half); the knot
+// systematic, the cross-check.
 void fill_fit(AnisotropySummary& an, const AnisotropyFit& fit, const LatticeMap& bins, const std::vector<double>& jse,
-              std::size_t off) {
+              std::size_t off, const std::vector<Band>& bands, double dk) {
   const int J = fit.shells;
   an.shells = J;
   an.A = fit.A;
@@ -205,10 +208,29 @@ void fill_fit(AnisotropySummary& an, const AnisotropyFit& fit, const LatticeMap&
   an.index_j3_h14 = ks.index_h14;
   an.systematic = ks.systematic;
   an.cross_check = equal_radius_index(bins, 5);
+  off += 2;
+  an.bands.clear();
+  for (const Band& b : bands) {
+    AnisotropySummary::BandResult r;
+    r.band = b;
+    const Index i = band_index(fit, b);
+    r.se_fit = i.se;
+    r.se_jackknife = jse[off++];
+    r.index = {i.A, std::isfinite(i.A) ? std::max(i.se, r.se_jackknife) : kNaN};
+    r.systematic = b.empty() ? kNaN : ks.of(fit, [&](const AnisotropyFit& f) { return band_index(f, b).A; });
+    an.bands.push_back(r);
+  }
+  const Band& large = bands[1];
+  an.k_half = {anisotropy_half_k(fit, large, dk), jse[off]};
+  an.k_half_systematic = ks.of(fit, [&](const AnisotropyFit& f) { return anisotropy_half_k(f, large, dk); });
 }
 
-void fill_failed_fit(AnisotropySummary& an) {
+void fill_failed_fit(AnisotropySummary& an, const std::vector<Band>& bands) {
   an.shells = 0;
+  an.bands.clear();
+  for (const Band& b : bands) an.bands.push_back({b, {kNaN, kNaN}, kNaN, kNaN, kNaN});
+  an.k_half = {kNaN, kNaN};
+  an.k_half_systematic = kNaN;
   an.index_j1 = an.index_j3 = an.cross_check = {kNaN, kNaN};
   an.index_j3_h07 = an.index_j3_h14 = an.systematic = kNaN;
   an.index_j1_se_fit = an.index_j1_se_jackknife = an.index_j3_se_fit = an.index_j3_se_jackknife = kNaN;
@@ -227,6 +249,8 @@ SpectrumSummary SpectrumStatistics::summary() const {
   if (out.ky_shift_mean.empty()) out.ky_shift_mean.assign(grid_, 0.0);
   const auto& shift = out.ky_shift_mean;
 
+  const double dk = 2.0 * kPi / L_;
+  const std::vector<Band> bands = this->bands();
   bool fit_ok = true;
   std::string fit_error;
   auto estimates = [&](const std::vector<double>& m, AnisotropyFit* keep, LatticeMap* keep_bins) {
@@ -244,6 +268,8 @@ SpectrumSummary SpectrumStatistics::summary() const {
         v.insert(v.end(), f.A.begin(), f.A.end());
         v.push_back(f.index_j1.A);
         v.push_back(f.index_j3.A);
+        for (const Band& b : bands) v.push_back(band_index(f, b).A);
+        v.push_back(anisotropy_half_k(f, bands[1], dk));
         if (keep) *keep = std::move(f);
         if (keep_bins) *keep_bins = std::move(lm);
       } catch (const std::invalid_argument& e) {
@@ -290,9 +316,19 @@ SpectrumSummary SpectrumStatistics::summary() const {
   off += S;
   an.legacy = {central[off], jse[off]};
   off += 1;
-  if (fit_ok) fill_fit(an, fit, bins, jse, off);
-  else fill_failed_fit(an);
+  if (fit_ok) fill_fit(an, fit, bins, jse, off, bands, dk);
+  else fill_failed_fit(an, bands);
   return out;
+}
+
+void SpectrumStatistics::set_band_edges(double e0, double e1) {
+  static_cast<void>(standard_bands(e0, e1, 1.0, 1));  // throws on bad edges
+  band_edges_[0] = e0;
+  band_edges_[1] = e1;
+}
+
+std::vector<Band> SpectrumStatistics::bands() const {
+  return standard_bands(band_edges_[0], band_edges_[1], 2.0 * kPi / L_, n_shells_);
 }
 
 std::map<std::string, std::vector<double>> SpectrumStatistics::state() const {

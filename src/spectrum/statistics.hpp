@@ -59,6 +59,21 @@ struct AnisotropySummary {
   int n_bins = 0, iterations = 0;
   bool converged = false;
   double knot_spacing = 1.0;
+  // The band indices (anisotropy.hpp: box, large, meso, grain), each with the fit's and the
+  // jackknife's se (quoted: the larger) and its knot systematic; the anisotropy length k_half.
+  struct BandResult {
+    Band band;
+    Index index;  // se quoted
+    double se_fit = 0, se_jackknife = 0, systematic = 0;
+  };
+  std::vector<BandResult> bands;
+  Index k_half;  // se: the jackknife's
+  double k_half_systematic = 0;
+  const BandResult* band(const std::string& name) const {
+    for (const auto& b : bands)
+      if (b.band.name == name) return &b;
+    return nullptr;
+  }
 };
 
 // How the errors were made: tau_int of the index (samples), n_eff = n / (2 tau_int), the jackknife
@@ -87,6 +102,9 @@ class SpectrumStatistics {
   static constexpr int kBlocks = 64;    // fine blocks kept (memory: kBlocks grid^2 doubles)
   static constexpr int kMinGroups = 10, kMaxGroups = 32;  // jackknife groups
   SpectrumStatistics(int grid, double L, double mass, int n_particles);
+  // The band edges e0 < e1 in k d_m (anisotropy.hpp standard_bands; default 0.5, 1.5).
+  void set_band_edges(double e0, double e1);
+  std::vector<Band> bands() const;
   // One sample: E on the lab grid (energy_map), its metadata, the measured error of the fast
   // path (< 0: not measured) and the temperature T = m <|c|^2> / 2 per particle.
   void add(const std::vector<double>& E, const ModeLayout& layout, double strain, double offset,
@@ -120,6 +138,7 @@ class SpectrumStatistics {
 
   int grid_, K_, n_shells_;
   double L_, mass_;
+  double band_edges_[2] = {kDefaultBandEdges[0], kDefaultBandEdges[1]};
   int n_;
   std::vector<int> shell_of_;          // per bin; 0: not in a shell
   std::vector<double> theta_;          // per bin

@@ -85,6 +85,26 @@ void write_anisotropy(io::H5File& f, const AnisotropySummary& an, double L) {
   one("cross_check_index_se", an.cross_check.se);
   one("legacy_index", an.legacy.A);
   one("legacy_index_se", an.legacy.se);
+  // /anisotropy/bands/<name>: A, A_se (quoted), A_se_fit, A_se_jackknife, systematic (scalars as
+  // 1-element datasets, as the indices above); attributes k_min, k_max (1 / d_m), the shells.
+  for (const auto& b : an.bands) {
+    const std::string g = "/anisotropy/bands/" + b.band.name;
+    f.write_1d(g + "/A", std::vector<double>{b.index.A});
+    f.write_1d(g + "/A_se", std::vector<double>{b.index.se});
+    f.write_1d(g + "/A_se_fit", std::vector<double>{b.se_fit});
+    f.write_1d(g + "/A_se_jackknife", std::vector<double>{b.se_jackknife});
+    f.write_1d(g + "/systematic", std::vector<double>{b.systematic});
+    f.write_attr(g, "k_min", b.band.k_min);
+    f.write_attr(g, "k_max", std::isfinite(b.band.k_max) ? b.band.k_max : 2.0 * kPi / L * J);
+    f.write_attr(g, "shell_first", std::int64_t(b.band.first));
+    f.write_attr(g, "shell_last", std::int64_t(b.band.last));
+    f.write_attr(g, "shells", b.band.empty() ? std::string("none")
+                                             : std::to_string(b.band.first) + "-" + std::to_string(b.band.last));
+  }
+  // /anisotropy/length: k_half, where A(k) falls to half the large-band index (anisotropy.hpp)
+  f.write_1d("/anisotropy/length/k_half", std::vector<double>{an.k_half.A});
+  f.write_1d("/anisotropy/length/k_half_se", std::vector<double>{an.k_half.se});
+  f.write_1d("/anisotropy/length/k_half_systematic", std::vector<double>{an.k_half_systematic});
   f.write_attr("/anisotropy", "method", "spline-log-fit");
   f.write_attr("/anisotropy", "knot_spacing", an.knot_spacing);
   f.write_attr("/anisotropy", "n_bins", std::int64_t(an.n_bins));

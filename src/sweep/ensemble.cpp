@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <utility>
@@ -95,19 +96,17 @@ SpectrumFile read_spectrum(const std::string& path) {
     throw std::runtime_error(fmt::format("{}: spectrum format_version {}, this sheardem reads 2 (re-run the point, "
                                          "or sheardem spectrum on its snapshots)", path, version));
   s.attrs = read_attrs(f, "/");
-  for (const auto& child : f.children("/")) {
-    const std::string name = "/" + child;
-    if (auto a = read_attrs(f, name); !a.empty()) s.object_attrs[name] = std::move(a);
-    if (!is_group(f, name)) {
-      s.datasets[name] = read_dataset(f, name);
-      continue;
+  // every dataset at any depth (/anisotropy/bands/<name>/A) with the attributes of every object
+  std::function<void(const std::string&)> walk = [&](const std::string& group) {
+    for (const auto& child : f.children(group)) {
+      const std::string name = (group == "/" ? "" : group) + "/" + child;
+      if (name == "/blocks") continue;  // per-run block maps: their number differs between seeds
+      if (auto a = read_attrs(f, name); !a.empty()) s.object_attrs[name] = std::move(a);
+      if (is_group(f, name)) walk(name);
+      else s.datasets[name] = read_dataset(f, name);
     }
-    if (name == "/blocks") continue;  // per-run block maps: their number differs between seeds
-    for (const auto& leaf : f.children(name)) {
-      s.datasets[name + "/" + leaf] = read_dataset(f, name + "/" + leaf);
-      if (auto a = read_attrs(f, name + "/" + leaf); !a.empty()) s.object_attrs[name + "/" + leaf] = std::move(a);
-    }
-  }
+  };
+  walk("/");
   return s;
 }
 

@@ -3,7 +3,9 @@
 // rel_tol = 0, else within rel_tol of the dataset's largest magnitude (so round-off residues of
 // values that cancel to ~0 compare by the scale of their dataset; NaN equals NaN); `loose` gives
 // objects ("/samples/error_estimate", "/@error_estimate") or whole groups ("/anisotropy/") a
-// tolerance of their own. Returns the
+// tolerance of their own. The scale is at least 1e-9: a one-value dataset whose value is a
+// rounding residue (a band's jackknife se of 2e-13 where the band's A is pinned) is compared
+// at rel_tol x 1e-9, not relative to itself. Returns the
 // differences, one line each (empty: equal), and counts what it compared.
 #pragma once
 #include <algorithm>
@@ -132,7 +134,7 @@ inline void compare_group(const io::H5File& a, const io::H5File& b, const std::s
     if (ka == io::AttrKind::floating) {
       const auto x = read_any<double>(a, p, sa), y = read_any<double>(b, p, sb);
       out.values += x.size();
-      double scale = 0;
+      double scale = 1e-9;
       for (std::size_t i = 0; i < x.size(); ++i)
         if (std::isfinite(x[i]) && std::isfinite(y[i])) scale = std::max({scale, std::abs(x[i]), std::abs(y[i])});
       const double t = tolerance_of(loose, p, tol);

@@ -219,6 +219,9 @@ void synthetic(const std::string& path, double scale, double se, std::int64_t sa
   f.write_1d("/shells/E_se", std::vector<double>{se});
   f.write_1d("/anisotropy_index", std::vector<double>{0.1 * scale});
   f.write_1d("/anisotropy_index_se", std::vector<double>{se});
+  f.write_1d("/anisotropy/bands/large/A", std::vector<double>{0.3 + 0.1 * scale});  // a group two levels down
+  f.write_1d("/anisotropy/bands/large/A_se", std::vector<double>{se});
+  f.write_attr("/anisotropy/bands/large", "shells", "1-9");
   f.write_1d("/grid/kx", std::vector<double>{-0.7, 0.0});
   f.write_1d("/grid/index", std::vector<std::int64_t>{-1, 0});
   f.write_1d("/grid/ky_shift_mean", std::vector<double>{shift, 0.0});
@@ -256,6 +259,10 @@ TEST(SweepEnsemble, MeanAndStandardErrorOverSeedsByHand) {
   // here the seeds agree closer (0.1 * se = 0.088) than their own errors allow: the SE is those
   // errors propagated to the mean, sqrt(3 * 0.5^2) / 3
   EXPECT_NEAR(f.read_1d<double>("/anisotropy_index_se")[0], std::sqrt(3 * 0.25) / 3, 1e-12);
+  // the bands (issue 24) are averaged like every other value, at any depth, with their attributes
+  EXPECT_NEAR(f.read_1d<double>("/anisotropy/bands/large/A")[0], 0.3 + 0.1 * m, 1e-12);
+  EXPECT_NEAR(f.read_1d<double>("/anisotropy/bands/large/A_se")[0], std::sqrt(3 * 0.25) / 3, 1e-12);
+  EXPECT_EQ(f.read_string_attr("/anisotropy/bands/large", "shells"), "1-9");
   EXPECT_EQ(f.read_1d<double>("/grid/kx"), (std::vector<double>{-0.7, 0.0}));  // equal: copied
   EXPECT_EQ(f.read_1d<std::int64_t>("/grid/index"), (std::vector<std::int64_t>{-1, 0}));
   EXPECT_NEAR(f.read_1d<double>("/grid/ky_shift_mean")[0], 0.3, 1e-12);  // differs: mean

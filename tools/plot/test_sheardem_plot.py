@@ -80,12 +80,48 @@ def cos4_map(kx, ky, amp, base=1.0, slope=0.0):
     return base * (1 + amp * np.cos(4 * th)) * np.exp(-slope * K)
 
 
+def band_shells(L, J, e0=0.5, e1=1.5):
+    """{band: (k_min, k_max, first, last)} as the stage makes them (anisotropy.hpp standard_bands):
+    box shells 1-2; large k < e0; meso e0 <= k < e1; grain k >= e1 (k_j = 2 pi j / L)."""
+    dk = 2 * np.pi / L
+
+    def rng(lo, hi):
+        first = max(1, math.ceil(lo / dk * (1 - 1e-9)))
+        last = min(math.ceil(hi / dk * (1 - 1e-9)) - 1 if math.isfinite(hi) else J, J)
+        return (lo, hi if math.isfinite(hi) else dk * J, first, last)
+    return {"box": (dk, 2 * dk, 1, min(2, J)), "large": rng(0.0, e0), "meso": rng(e0, e1),
+            "grain": rng(e1, math.inf)}
+
+
+def write_bands(f, L, J, bands, A, A_se, systematic, k_half):
+    """/anisotropy/bands/<name> and /anisotropy/length. bands: {name: (A, se[, systematic])}; a band
+    not given has A, A_se, systematic (the j >= 3 index's numbers); an empty band is NaN, "none"."""
+    for name, (lo, hi, first, last) in band_shells(L, J).items():
+        a, se, sy = (tuple(bands[name]) + (systematic,))[:3] if name in bands else (A, A_se, systematic)
+        if last < first:
+            a = se = sy = float("nan")
+        g = f.create_group(f"anisotropy/bands/{name}")
+        for k, v in (("A", a), ("A_se", se), ("A_se_fit", 0.8 * se), ("A_se_jackknife", se), ("systematic", sy)):
+            g[k] = np.array([v])
+        g.attrs["k_min"] = lo
+        g.attrs["k_max"] = hi
+        g.attrs["shell_first"] = np.int64(first)
+        g.attrs["shell_last"] = np.int64(last)
+        g.attrs["shells"] = f"{first}-{last}" if last >= first else "none"
+    large_A = bands.get("large", (A,))[0]
+    kh = k_half if large_A > 0 else float("nan")
+    for k, v in (("k_half", kh), ("k_half_se", 0.05), ("k_half_systematic", 0.02)):
+        f[f"anisotropy/length/{k}"] = np.array([v])
+
+
 def write_spectrum(path, A=0.3, A_se=0.03, grid=64, L=50.0, rel_se=0.02, attrs=None, map_amp=None,
                    shell_A=None, shell_se=None, index_j1=None, systematic=0.005, tau_int=2.0,
-                   blocks_long_enough=1.0, converged=1, legacy=0.45, version=2):
+                   blocks_long_enough=1.0, converged=1, legacy=0.45, version=2, bands=None, k_half=0.8):
     """A spectrum.h5 in the format_version 2 layout (the C++ stage's numbers are made up here:
     the plot tool must quote them, whatever the map). Map E = exp(-k) (1 + map_amp cos 4 theta),
-    map_amp default A; the per-shell /anisotropy/A default A on every shell."""
+    map_amp default A; the per-shell /anisotropy/A default A on every shell; A, A_se, systematic
+    are the j >= 3 index's. bands: {name: (A, se[, systematic])} (write_bands; default every band
+    A +- A_se), False: no /anisotropy/bands nor /anisotropy/length (a file written before them)."""
     K2 = grid // 2
     idx = np.arange(-K2, K2)
     kx = 2 * np.pi * idx / L
@@ -143,6 +179,8 @@ def write_spectrum(path, A=0.3, A_se=0.03, grid=64, L=50.0, rel_se=0.02, attrs=N
         g.attrs["knot_spacing"] = 1.0
         g.attrs["n_bins"] = 2 * K2 * K2
         g.attrs["converged"] = converged
+        if bands is not False:
+            write_bands(f, L, J, bands or {}, A, A_se, systematic, k_half)
         for k, v in (("tau_int", tau_int), ("n_effective", 50 / (2 * tau_int)), ("n_blocks", 10.0),
                      ("block_length", 5.0), ("blocks_long_enough", blocks_long_enough)):
             f[f"errors/{k}"] = np.array([v])
@@ -214,9 +252,11 @@ if "exit" in r:
     print(r["message"], file=sys.stderr)
     sys.exit(r["exit"])
 sh = [{"j": j + 1, "k": k, "A": A, "A_se": 0.01} for j, (k, A) in enumerate(zip(r["k"], r["A"]))]
-print(json.dumps({"file": a[1], "map": m, "shells": sh, "index_j1": {"A": r["A"][0], "se": 0.01},
-                  "index_j3": {"A": r["A"][2], "se": 0.01}, "systematic": 0.001,
-                  "cross_check": {"A": None, "se": None}, "converged": True}))
+out = {"file": a[1], "map": m, "shells": sh, "index_j1": {"A": r["A"][0], "se": 0.01},
+       "index_j3": {"A": r["A"][2], "se": 0.01}, "systematic": 0.001,
+       "cross_check": {"A": None, "se": None}, "converged": True}
+out.update({k: r[k] for k in ("bands", "k_half", "k_half_systematic") if k in r})
+print(json.dumps(out))
 """
 
 
@@ -351,6 +391,169 @@ class StageNumbers(unittest.TestCase):
             self.assertEqual(rc, 0, out)
 
 
+def quadrupole_at_large_scales(path, **kw):
+    """The brief's file: the large band 0.5 +- 0.02 (shells 1-3 of L = 50), the grain band 0.0 +-
+    0.002, the grain-weighted j >= 3 index 0.03 +- 0.002 with a knot systematic 0.015 (so that, read
+    as the headline, it would be 'inconclusive'); per shell 0.5 at k d_m < 0.5 falling to 0."""
+    k = 2 * np.pi * np.arange(1, 32) / 50.0
+    shell_A = np.clip(0.5 * (1.5 - k), 0.0, 0.5)
+    write_spectrum(path, A=0.03, A_se=0.002, systematic=0.015, L=50.0, shell_A=shell_A,
+                   shell_se=np.full(31, 0.03), k_half=0.95,
+                   bands={"box": (0.5, 0.03, 0.01), "large": (0.5, 0.02, 0.005), "meso": (0.2, 0.01, 0.01),
+                          "grain": (0.0, 0.002, 0.001)}, **kw)
+
+
+class Bands(unittest.TestCase):
+    """Every verdict, title, check and JSON headline is the large band's (k d_m < 0.5), never the
+    grain-weighted j >= 3 index."""
+
+    def test_large_band_is_the_verdict_not_the_j3_index(self):
+        from sheardem_plot import h5io
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "spectrum.h5")
+            quadrupole_at_large_scales(p)
+            s = h5io.Spectrum(p)
+            L = s.bands["large"]
+            self.assertEqual((L["A"], L["A_se"], L["systematic"], L["shells"]), (0.5, 0.02, 0.005, "1-3"))
+            self.assertEqual((L["shell_first"], L["shell_last"], L["k_min"], L["k_max"]), (1, 3, 0.0, 0.5))
+            self.assertEqual((s.bands["grain"]["shells"], s.bands["meso"]["shells"]), ("12-31", "4-11"))
+            self.assertEqual((s.k_half, s.k_half_se), (0.95, 0.05))
+            self.assertIsNone(s.bands_note)
+            v = an.spectrum_verdict(s)
+            self.assertEqual((v["verdict"], v["band"], v["A"]), ("present", "large", 0.5))
+            self.assertAlmostEqual(v["z"], 0.5 / math.hypot(0.02, 0.005))
+            vs = an.band_verdicts(s)
+            self.assertEqual({n: x["verdict"] for n, x in vs.items()},
+                             {"box": "present", "large": "present", "meso": "present", "grain": "absent"})
+            # the j >= 3 index read as the headline would not say 'present': the difference is the point
+            j3 = an.anisotropy_verdict(s.A_j3, s.A_j3_se, systematic=s.systematic_j3)["verdict"]
+            self.assertEqual(j3, "inconclusive")
+            self.assertNotEqual(j3, v["verdict"])
+            # the summary: the per-shell A(k) first, the bands, the length, the j >= 3 index by its name
+            summ = s.anisotropy_summary()
+            self.assertEqual(list(summ)[:5], ["shells", "bands", "bands_note", "headline", "anisotropy_length"])
+            self.assertEqual(summ["headline"]["A"], 0.5)
+            self.assertEqual(summ["grain_weighted_index_j3"]["A"], 0.03)
+            self.assertIn("grain-weighted index, shells j >= 3", summ["grain_weighted_index_j3"]["label"])
+            self.assertEqual(summ["anisotropy_length"]["k_half"], 0.95)
+
+    def test_figures_and_check_print_the_large_band(self):
+        with tempfile.TemporaryDirectory() as d:
+            quadrupole_at_large_scales(os.path.join(d, "spectrum.h5"))
+            for i, st in enumerate((0.5, 1.0)):
+                write_snapshot(os.path.join(d, f"snapshot_{i:06d}.h5"), strain=st, seed=i)
+            p = os.path.join(d, "spectrum.h5")
+            rc, out = run(["spectrum", p, "--require-quadrupole"])
+            self.assertEqual(rc, 0, out)
+            self.assertIn("the large band large k d_m<0.5 (shells 1-3) A = 0.500 ± 0.020", out)
+            self.assertIn("k_half d_m = 0.950 ± 0.050", out)
+            self.assertIn("grain k d_m>=1.5: A = 0.0000 ± 0.0020, absent", out)
+            js = load_json(os.path.join(d, "spectrum.json"))["spectra"][0]
+            self.assertEqual((js["verdict"], js["verdict_band"], js["headline"]["A"]), ("present", "large", 0.5))
+            self.assertEqual(js["bands"]["grain"]["A"], 0.0)
+            self.assertEqual(js["band_verdicts"]["grain"]["verdict"], "absent")
+            self.assertEqual(js["grain_weighted_index_j3"]["A"], 0.03)
+            rc, out = run(["spectrum", p, "--require-no-quadrupole"])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("REJECTED (--require-no-quadrupole)", out)
+            rc, out = run(["fig2", p])
+            self.assertEqual(rc, 0, out)
+            self.assertIn("large k d_m<0.5: A = 0.500 ± 0.020, present", out)
+            a = load_json(os.path.join(d, "fig2.json"))["panels"][0]
+            self.assertEqual((a["verdict"]["verdict"], a["verdict"]["band"]), ("present", "large"))
+            self.assertTrue(a["title"].endswith("\nlarge k d_m<0.5: A = 0.500 ± 0.020, present"), a["title"])
+            self.assertEqual(a["bands"]["large"]["A"], 0.5)
+            rc, out = run(["check", d, "--require-quadrupole", "--json", os.path.join(d, "c.json")])
+            self.assertEqual(rc, 0, out)
+            self.assertIn("[PASS] anisotropy: large k d_m<0.5 (shells 1-3): A = 0.500 ± 0.020", out)
+            rc, out = run(["check", d, "--require-no-quadrupole"])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("--require-no-quadrupole needs anything but 'present'", out)
+            with self.assertRaises(SystemExit) as cm, contextlib.redirect_stderr(io.StringIO()):
+                run(["check", d, "--require-quadrupole", "--require-no-quadrupole"])
+            self.assertEqual(cm.exception.code, 2)  # argparse: the two exclude each other
+
+    def test_null_file_is_not_present(self):
+        # no quadrupole at large scales (0.01 +- 0.02); strong in the box shells 1-2 (0.3 +- 0.02) and
+        # in the grain-weighted index (0.3 +- 0.01): neither may decide
+        with tempfile.TemporaryDirectory() as d:
+            for i, st in enumerate((0.5, 1.0)):
+                write_snapshot(os.path.join(d, f"snapshot_{i:06d}.h5"), strain=st, seed=i)
+            p = os.path.join(d, "spectrum.h5")
+            write_spectrum(p, A=0.3, A_se=0.01, bands={"large": (0.01, 0.02), "box": (0.3, 0.02)})
+            rc, out = run(["spectrum", p, "--require-no-quadrupole"])
+            self.assertEqual(rc, 0, out)
+            v = load_json(os.path.join(d, "spectrum.json"))["spectra"][0]["verdict"]
+            self.assertIn(v, ("absent", "inconclusive"))
+            rc, out = run(["spectrum", p, "--require-quadrupole"])
+            self.assertEqual(rc, 1, out)
+            rc, out = run(["check", d, "--require-no-quadrupole"])
+            self.assertEqual(rc, 0, out)
+            self.assertIn("as --require-no-quadrupole asks", out)
+            rc, out = run(["check", d, "--require-quadrupole"])
+            self.assertEqual(rc, 1, out)
+            # the band's knot systematic in quadrature: 0.1 +- 0.02 with 0.03 is 2.8 sigma
+            write_spectrum(p, A=0.3, A_se=0.01, bands={"large": (0.1, 0.02, 0.03)})
+            rc, out = run(["spectrum", p])
+            self.assertEqual(load_json(os.path.join(d, "spectrum.json"))["spectra"][0]["verdict"], "inconclusive")
+
+    def test_old_file_without_bands_loads(self):
+        from sheardem_plot import h5io
+        with tempfile.TemporaryDirectory() as d:
+            for i, st in enumerate((0.5, 1.0)):
+                write_snapshot(os.path.join(d, f"snapshot_{i:06d}.h5"), strain=st, seed=i)
+            p = os.path.join(d, "spectrum.h5")
+            write_spectrum(p, A=0.3, A_se=0.01, bands=False)
+            s = h5io.Spectrum(p)
+            self.assertTrue(all(b["missing"] and math.isnan(b["A"]) for b in s.bands.values()))
+            self.assertIn("no /anisotropy/bands", s.bands_note)
+            self.assertTrue(math.isnan(s.k_half))
+            v = an.spectrum_verdict(s)
+            self.assertEqual(v["verdict"], "inconclusive")
+            self.assertIn("no /anisotropy/bands", v["text"])
+            rc, out = run(["spectrum", p])
+            self.assertEqual(rc, 0, out)
+            js = load_json(os.path.join(d, "spectrum.json"))["spectra"][0]
+            self.assertIsNone(js["bands"]["large"]["A"])
+            self.assertIn("no /anisotropy/bands", js["bands_note"])
+            self.assertEqual(js["anisotropy_index"], 0.3)  # the j >= 3 index still read, under its name
+            rc, out = run(["spectrum", p, "--require-no-quadrupole"])
+            self.assertEqual(rc, 1, out)  # nothing to judge is no evidence of no quadrupole
+            rc, out = run(["fig2", p])
+            self.assertEqual(rc, 0, out)
+            rc, out = run(["check", d])
+            self.assertEqual(rc, 1, out)
+            self.assertIn("[FAIL] anisotropy", out)
+            self.assertIn("no /anisotropy/bands", out)
+
+    def test_partial_band_layout_names_it(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "spectrum.h5")
+            write_spectrum(p)
+            with h5py.File(p, "r+") as f:
+                del f["anisotropy/bands/large/A_se"]
+            r = subprocess.run([os.path.join(HERE, "sheardem-plot"), "spectrum", p], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("/anisotropy/bands/large/A_se", r.stderr)
+
+    def test_stage_bands_of_a_theory_map(self):
+        with tempfile.TemporaryDirectory() as d:
+            tp = os.path.join(d, "theory.h5")
+            write_theory(tp)
+            resp = shells_response(100.0, 31)
+            resp["bands"] = {n: {"A": 0.5, "A_se": 0.01, "systematic": 0.001, "k_min": 0.0, "k_max": 0.5,
+                                 "shells": [1, 7]} for n in ("box", "large", "meso", "grain")}
+            resp["k_half"] = 1.2
+            with FakeStage(d, {"/spectra/E1": resp, "/old": shells_response(100.0, 31)}):
+                r = stage.anisotropy_of_map(tp, "/spectra/E1")
+                old = stage.anisotropy_of_map(tp, "/old")
+            self.assertEqual(r["bands"]["large"]["A"], 0.5)
+            self.assertEqual(r["bands"]["large"]["shells"], [1, 7])
+            self.assertEqual(r["k_half"], 1.2)
+            self.assertIsNone(old["bands"])  # an older binary: no bands, no crash
+            self.assertTrue(math.isnan(old["k_half"]))
+
+
 class TheoryFig3(unittest.TestCase):
     def test_fig3_ratio_from_stage_numbers_on_valid_shells(self):
         with tempfile.TemporaryDirectory() as d:
@@ -373,7 +576,9 @@ class TheoryFig3(unittest.TestCase):
             self.assertAlmostEqual(paper["ratio"], 0.5, places=6)
             self.assertAlmostEqual(paper["ratio_se"], 0.02 / 0.2 / math.sqrt(7), places=6)
             self.assertAlmostEqual(js["comparisons"]["exact E1"]["summary"]["ratio"], 0.25, places=6)
-            self.assertEqual(js["md_anisotropy_index"], 0.1)
+            self.assertEqual((js["md_headline"]["band"], js["md_headline"]["A"]), ("large", 0.1))
+            self.assertEqual(js["md_grain_weighted_index_j3"]["A"], 0.1)
+            self.assertIn("Fig. 3: MD large k d_m<0.5: A = 0.100 ± 0.010, present", out)
 
     def test_fig3_without_validity_gives_no_agreement_number(self):
         with tempfile.TemporaryDirectory() as d:
@@ -531,22 +736,24 @@ class Check(unittest.TestCase):
             rc, out = run(["check", d, "--require-quadrupole"])
             self.assertEqual(rc, 1, out)
 
-    def test_require_quadrupole_uses_the_j3_index(self):
-        # shells 1-2 carry a strong index_j1 (0.3 +- 0.01); the verdict must use j >= 3 (0.01 +- 0.01)
+    def test_require_quadrupole_uses_the_large_band(self):
+        # shells 1-2 (index_j1 0.3) and the grain-weighted j >= 3 index (0.3 +- 0.01) are strong; the
+        # verdict must use the large band (0.01 +- 0.01)
         with tempfile.TemporaryDirectory() as d:
-            self.make_run(d, amp=0.01, A_se=0.01, index_j1=0.3)
+            self.make_run(d, amp=0.3, A_se=0.01, index_j1=0.3, bands={"large": (0.01, 0.01)})
             rc, out = run(["check", d, "--require-quadrupole", "--json", os.path.join(d, "c.json")])
             self.assertEqual(rc, 1, out)
             self.assertIn("[FAIL] anisotropy", out)
             self.assertIn("rejected", out)
             c = [c for c in load_json(os.path.join(d, "c.json"))["checks"] if c["check"] == "anisotropy"][0]
-            self.assertEqual(c["A"], 0.01)
-            self.assertEqual(c["index_j1"], 0.3)
+            self.assertEqual((c["A"], c["band"]), (0.01, "large"))
+            self.assertEqual((c["index_j1"], c["anisotropy_index"]), (0.3, 0.3))
+            self.assertEqual(c["bands"]["large"]["A"], 0.01)
         with tempfile.TemporaryDirectory() as d:
-            self.make_run(d, amp=0.1, A_se=0.01, index_j1=-0.3)
+            self.make_run(d, amp=0.01, A_se=0.01, index_j1=-0.3, bands={"large": (0.1, 0.01)})
             rc, out = run(["check", d, "--require-quadrupole"])
             self.assertEqual(rc, 0, out)
-            # n-sigma option kept: 10 sigma asked, 9.9 given (systematic 0.005 in quadrature)
+            # n-sigma option kept: 10 sigma asked, 8.9 given (systematic 0.005 in quadrature)
             rc, out = run(["check", d, "--require-quadrupole", "--n-sigma", "10"])
             self.assertEqual(rc, 1, out)
 
@@ -559,8 +766,13 @@ class Check(unittest.TestCase):
             rc, out = run(["check", d])
             self.assertEqual(rc, 1, out)
             self.assertIn("contradicts itself", out)
-            with h5py.File(p, "r+") as f:  # both flipped (the CI's sign control): resolved, wrong sign
+            with h5py.File(p, "r+") as f:  # j >= 3 both flipped, the bands not: the large band still +
                 f["anisotropy/index_j3"][...] = -f["anisotropy/index_j3"][...]
+            rc, out = run(["check", d])
+            self.assertEqual(rc, 0, out)
+            with h5py.File(p, "r+") as f:  # the bands flipped too (the CI's sign control): resolved, wrong sign
+                for b in f["anisotropy/bands"]:
+                    f[f"anisotropy/bands/{b}/A"][...] = -f[f"anisotropy/bands/{b}/A"][...]
             rc, out = run(["check", d])
             self.assertEqual(rc, 1, out)
             self.assertIn("sign opposite to the paper's", out)
@@ -691,6 +903,8 @@ class Figures(unittest.TestCase):
             r = load_json(os.path.join(d, "fig1.json"))["panels"][0]["run_spectrum"]
             self.assertEqual((r["anisotropy_index"], r["anisotropy_index_se"], r["tau_int_samples"]), (0.07, 0.011, 5.0))
             self.assertEqual(r["verdict"]["verdict"], "present")
+            self.assertEqual((r["verdict"]["band"], r["bands"]["large"]["A"]), ("large", 0.07))
+            self.assertEqual(set(r["band_verdicts"]), {"box", "large", "meso", "grain"})
 
     def test_fig2_labels_from_attributes(self):
         with tempfile.TemporaryDirectory() as d:

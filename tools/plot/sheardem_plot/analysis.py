@@ -2,9 +2,10 @@
 range of validity, and the velocity profile u_x(y).
 
 No anisotropy estimator lives here (docs/plots.md): A, its se and the systematic come from the
-C++ spectrum stage (spectrum.h5 `/anisotropy_index`, `/anisotropy/*`) or from
+C++ spectrum stage (spectrum.h5 `/anisotropy/bands/*`, `/anisotropy/*`) or from
 `sheardem anisotropy` for theory maps (stage.py). A > 0 means E larger along the k axes than
-along the diagonals (the paper's quadrupole).
+along the diagonals (the paper's quadrupole). Every verdict on a spectrum reads its large band
+(k d_m < 0.5, where the paper's quadrupole lives), never the grain-weighted j >= 3 index.
 """
 import math
 import os
@@ -83,9 +84,43 @@ def anisotropy_verdict(A, se, nsig=3.0, a_min=0.05, systematic=None, converged=T
             "n_sigma": nsig, "a_min": a_min, "verdict": v, "text": text}
 
 
+def band_label(name, band):
+    """'large k d_m<0.5', 'meso 0.5<=k d_m<1.5', 'grain k d_m>=1.5', 'box shells 1-2' (plain text)."""
+    lo, hi = band.get("k_min"), band.get("k_max")
+    if band.get("missing"):
+        return f"{name} (not in the file)"
+    if name == "box":
+        return f"box shells {band.get('shells')}"
+    if name == "large" or not (lo is not None and np.isfinite(lo) and lo > 0):
+        return f"{name} k d_m<{hi:g}"
+    if name == "grain":
+        return f"{name} k d_m>={lo:g}"
+    return f"{name} {lo:g}<=k d_m<{hi:g}"
+
+
+def band_verdict(spec, name="large", nsig=3.0, a_min=0.05):
+    """anisotropy_verdict on one band of a Spectrum (its A, quoted se, knot systematic; the fit's
+    convergence flag), with the band's name, label, k range and shells. A band the file lacks (an
+    older file) or one holding no shell is 'inconclusive', and the text says why."""
+    b = spec.bands[name]
+    v = anisotropy_verdict(b["A"], b["A_se"], nsig, a_min, b["systematic"], spec.aniso["converged"])
+    if b["missing"]:
+        v["text"] = f"{spec.bands_note}: inconclusive"
+    elif b["shells"] == "none":
+        v["text"] = (f"the {name} band ({band_label(name, b)}) holds no shell of this box (first shell "
+                     f"k d_m = {spec.aniso['k'][0] if len(spec.aniso['k']) else float('nan'):.3g}): inconclusive")
+    v.update(band=name, label=band_label(name, b), k_min=b["k_min"], k_max=b["k_max"], shells=b["shells"])
+    return v
+
+
+def band_verdicts(spec, nsig=3.0, a_min=0.05):
+    """{band name: band_verdict} for box, large, meso, grain."""
+    return {n: band_verdict(spec, n, nsig, a_min) for n in spec.bands}
+
+
 def spectrum_verdict(spec, nsig=3.0, a_min=0.05):
-    """anisotropy_verdict on a Spectrum's index (j >= 3), systematic and convergence flag."""
-    return anisotropy_verdict(spec.A, spec.A_se, nsig, a_min, spec.systematic, spec.aniso["converged"])
+    """THE verdict on a Spectrum: its large band's (k d_m < e0), never the j >= 3 index."""
+    return band_verdict(spec, "large", nsig, a_min)
 
 
 def velocity_profile(y, cx, rate, L, nbins=16):

@@ -3,11 +3,14 @@
 Checks (thresholds and why: docs/plots.md):
  1. profile: for every snapshot at strain >= min_strain, u_x(y) binned in y is a straight line
     with slope within slope_tol of the deck's shear rate and R^2 >= r2_min;
- 2. anisotropy: the run's spectrum.h5 (format_version 2) has a finite anisotropy_index (the
-    stage's unbiased index over shells j >= 3) with a finite se > 0, equal to /anisotropy/index_j3;
-    if |A|/sigma >= nsig (sigma: se and the knot-spacing systematic in quadrature) its sign must be
-    the paper's (A > 0); unresolved it passes as 'inconclusive' with A/sigma printed
-    (--require-quadrupole makes anything but 'present' a failure);
+ 2. anisotropy: the run's spectrum.h5 (format_version 2) has /anisotropy_index equal to
+    /anisotropy/index_j3 (the grain-weighted j >= 3 index: a self-consistency check, not the
+    verdict) and a large band (/anisotropy/bands/large, k d_m < 0.5) with a finite A and se > 0;
+    the verdict is the large band's: if |A|/sigma >= nsig (sigma: se and the band's knot-spacing
+    systematic in quadrature) its sign must be the paper's (A > 0); unresolved it passes as
+    'inconclusive' with A/sigma printed. --require-quadrupole makes anything but 'present' a
+    failure, --require-no-quadrupole makes 'present' one (the CI deck's rate, where the paper has
+    no quadrupole);
  3. theory (with --theory): E_1 finite at every k != 0; where first order holds (theory.h5
     /validity: max_eps_a < 1) the stage's per-shell cos 4 theta amplitude of E_1
     (`sheardem anisotropy`) positive on every shell with k < k_exceptional (and <= --theory-k-max);
@@ -21,7 +24,7 @@ import numpy as np
 
 from . import analysis as an
 from . import h5io, stage
-from .common import clean, pm
+from .common import band_text, clean, pm
 
 
 class Report:
@@ -69,39 +72,80 @@ def check_profile(rep, rundir, slope_tol, r2_min, nbins, min_strain):
                 slope_rel_dev=dev)
 
 
-def check_anisotropy(rep, spec_path, nsig, a_min, require):
+def _j3_consistent(s):
+    """/anisotropy_index == /anisotropy/index_j3 (both the grain-weighted j >= 3 index), or both NaN."""
+    a, j3 = s.A_j3, s.aniso["index_j3"]
+    if not (math.isfinite(a) or math.isfinite(j3)):
+        return True
+    return math.isfinite(a) and math.isfinite(j3) and abs(j3 - a) <= 1e-9 * max(1.0, abs(a))
+
+
+def _large_band_problem(s):
+    """Why the large band gives no number to judge (None when it does)."""
+    b = s.large
+    if b["missing"]:
+        return s.bands_note
+    if b["shells"] == "none":
+        return (f"the large band ({an.band_label('large', b)}) holds no shell of this box "
+                f"(L = {s.box_length:g} d_m): no headline number")
+    if not (math.isfinite(b["A"]) and math.isfinite(b["A_se"]) and b["A_se"] > 0):
+        return (f"large band A = {b['A']}, se = {b['A_se']} (need finite, se > 0)"
+                + ("; the stage's fit did not converge (/anisotropy@converged = 0)" if not s.aniso["converged"] else ""))
+    return None
+
+
+def _anisotropy_outcome(v, require, nsig):
+    """(ok, tail of the message) of the large-band verdict under a requirement (None, 'present',
+    'not present'). 'opposite' always fails: resolved with the sign opposite to the paper's."""
+    if v["verdict"] == "opposite":
+        return False, " — resolved with the sign opposite to the paper's (A > 0)"
+    if v["verdict"] == "present":
+        if require == "not present":
+            return False, (" — --require-no-quadrupole needs anything but 'present' (the paper has no "
+                           "quadrupole at this rate): rejected")
+        return True, " — the paper's sign"
+    if require == "present":
+        return False, f" — --require-quadrupole needs 'present' (A/sigma >= {nsig:g}): rejected"
+    if require == "not present":
+        return True, f" — no quadrupole resolved ({v['verdict']}), as --require-no-quadrupole asks"
+    sign = "positive" if v["A"] > 0 else "negative"
+    return True, (f" — sign {sign} but not resolved at {nsig:g} sigma; the verdict is reported as a number "
+                  "(use --require-quadrupole on a run long/large enough to resolve it)")
+
+
+def check_anisotropy(rep, spec_path, nsig, a_min, require=None):
+    """The anisotropy check on the large band's verdict; require: None, 'present' or 'not present'
+    (True: 'present')."""
+    require = "present" if require is True else (require or None)
     if not os.path.exists(spec_path):
         rep.add("anisotropy", False, f"{spec_path}: no spectrum file (run with [spectrum] enabled = true)")
         return
     s = h5io.Spectrum(spec_path)
     num = s.anisotropy_summary()
     num.pop("shells")
-    finite = math.isfinite(s.A) and math.isfinite(s.A_se) and s.A_se > 0
-    if not finite:
-        rep.add("anisotropy", False, f"{spec_path}: anisotropy_index = {s.A}, se = {s.A_se} (need finite, se > 0)",
+    num["requirement"] = require
+    if not _j3_consistent(s):
+        rep.add("anisotropy", False, f"{spec_path}: /anisotropy_index = {s.A_j3!r} but /anisotropy/index_j3 = "
+                f"{s.aniso['index_j3']!r}: the file contradicts itself (docs/spectrum.md: both are the j >= 3 index)",
                 **num)
         return
-    j3 = s.aniso["index_j3"]
-    if not (math.isfinite(j3) and abs(j3 - s.A) <= 1e-9 * max(1.0, abs(s.A))):
-        rep.add("anisotropy", False, f"{spec_path}: /anisotropy_index = {s.A!r} but /anisotropy/index_j3 = {j3!r}: "
-                "the file contradicts itself (docs/spectrum.md: the index is the j >= 3 one)", **num)
+    why = _large_band_problem(s)
+    if why:
+        rep.add("anisotropy", False, f"{spec_path}: {why}", **num)
         return
     v = an.spectrum_verdict(s, nsig, a_min)
-    base = (f"A(j >= 3) = {pm(s.A, s.A_se)} (fit se {s.aniso['index_j3_se']:.2g}; systematic "
-            f"{s.systematic:.2g}), A/sigma = {v['z']:.2f} over {s.n_samples} samples (strain {s.strain_min:g}.."
-            f"{s.strain_max:g}; {s.error_note()}): {v['text']}")
-    num.update(v)
-    if v["verdict"] == "present":
-        rep.add("anisotropy", True, base + " — the paper's sign", **num)
-    elif v["verdict"] == "opposite":
-        rep.add("anisotropy", False, base + " — resolved with the sign opposite to the paper's (A > 0)", **num)
-    elif require:
-        rep.add("anisotropy", False, base + f" — --require-quadrupole needs 'present' (A/sigma >= {nsig:g}): "
-                "rejected", **num)
-    else:
-        sign = "positive" if s.A > 0 else "negative"
-        rep.add("anisotropy", True, base + f" — sign {sign} but not resolved at {nsig:g} sigma; the verdict is "
-                "reported as a number (use --require-quadrupole on a run long/large enough to resolve it)", **num)
+    vs = an.band_verdicts(s, nsig, a_min)
+    b = s.large
+    others = "; ".join(band_text(x) for n, x in vs.items() if n != "large")
+    base = (f"{v['label']} (shells {b['shells']}): A = {pm(b['A'], b['A_se'])} (fit se {b['A_se_fit']:.2g}, "
+            f"jackknife {b['A_se_jackknife']:.2g}; knot systematic {b['systematic']:.2g}), A/sigma = {v['z']:.2f} "
+            f"over {s.n_samples} samples (strain {s.strain_min:g}..{s.strain_max:g}; {s.error_note()}): {v['text']}. "
+            f"Other bands: {others}; k_half d_m = {pm(s.k_half, s.k_half_se)}; {h5io.GRAIN_WEIGHTED} (not the "
+            f"verdict): {pm(s.A_j3, s.A_j3_se)}")
+    num.update({k: v[k] for k in ("A", "se", "sigma", "z", "n_sigma", "a_min", "verdict", "text", "band")})
+    num["band_verdicts"] = {n: x["verdict"] for n, x in vs.items()}
+    ok, tail = _anisotropy_outcome(v, require, nsig)
+    rep.add("anisotropy", ok, base + tail, **num)
 
 
 def check_theory(rep, theory_path, kmax=None):
@@ -147,7 +191,13 @@ def check_theory(rep, theory_path, kmax=None):
 
 
 def run_check(rundir, theory=None, spectrum=None, slope_tol=0.05, r2_min=0.95, nbins=16, min_strain=None,
-              nsig=3.0, a_min=0.05, require_quadrupole=False, json_out=None, theory_kmax=None):
+              nsig=3.0, a_min=0.05, require_quadrupole=False, json_out=None, theory_kmax=None,
+              require_no_quadrupole=False):
+    """Every check of a run directory; exit status 0 / 1. require_quadrupole: the large band must be
+    'present'; require_no_quadrupole: it must not be (not both)."""
+    if require_quadrupole and require_no_quadrupole:
+        raise ValueError("--require-quadrupole and --require-no-quadrupole exclude each other")
+    require = "present" if require_quadrupole else ("not present" if require_no_quadrupole else None)
     rep = Report()
     spec_path = spectrum
     if spec_path is None:
@@ -171,7 +221,7 @@ def run_check(rundir, theory=None, spectrum=None, slope_tol=0.05, r2_min=0.95, n
     except h5io.InputError as e:
         rep.add("profile", False, str(e))
     try:
-        check_anisotropy(rep, spec_path, nsig, a_min, require_quadrupole)
+        check_anisotropy(rep, spec_path, nsig, a_min, require)
     except h5io.InputError as e:
         rep.add("anisotropy", False, str(e))
     if theory:
@@ -186,6 +236,7 @@ def run_check(rundir, theory=None, spectrum=None, slope_tol=0.05, r2_min=0.95, n
         with open(json_out, "w") as fh:
             json.dump(clean({"rundir": os.path.abspath(rundir), "ok": rep.ok, "checks": rep.items,
                              "thresholds": {"slope_tol": slope_tol, "r2_min": r2_min, "bins": nbins,
-                                            "min_strain": min_strain, "n_sigma": nsig, "a_min": a_min}}),
+                                            "min_strain": min_strain, "n_sigma": nsig, "a_min": a_min,
+                                            "verdict_band": "large", "requirement": require}}),
                       fh, indent=1)
     return 0 if rep.ok else 1

@@ -7,6 +7,18 @@ def _floats(s):
     return [float(x) for x in s.split(",") if x.strip()]
 
 
+def require_flags(p, yes, no):
+    """--require-quadrupole / --require-no-quadrupole (exclusive): requirements on the large band's verdict."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--require-quadrupole", action="store_true", help=yes)
+    g.add_argument("--require-no-quadrupole", action="store_true", help=no)
+
+
+def _requirement(a):
+    """'present', 'not present' or None from the two flags."""
+    return "present" if a.require_quadrupole else ("not present" if a.require_no_quadrupole else None)
+
+
 def build_parser():
     ap = argparse.ArgumentParser(
         prog="sheardem-plot",
@@ -58,8 +70,8 @@ def build_parser():
     p.add_argument("--n-sigma", type=float, default=3.0, help="A/se needed for 'present' (default 3)")
     p.add_argument("--a-min", type=float, default=0.05,
                    help="'absent' when |A| + 2 se < A_MIN (default 0.05)")
-    p.add_argument("--require-quadrupole", action="store_true",
-                   help="exit 1 unless every file's verdict is 'present' (the index j >= 3 at n-sigma)")
+    require_flags(p, "exit 1 unless every file's large band (k d_m < 0.5) is 'present' (A > 0 at n-sigma)",
+                  "exit 1 if a file's large band is 'present', or has no finite A")
     common(p, "spectrum.png")
 
     p = sub.add_parser("check", help="CI check of the figure data of a run (exit 1 if a check fails)")
@@ -73,8 +85,8 @@ def build_parser():
                    help="profile only for snapshots at strain >= this (default: the spectrum's strain_min)")
     p.add_argument("--n-sigma", type=float, default=3.0)
     p.add_argument("--a-min", type=float, default=0.05)
-    p.add_argument("--require-quadrupole", action="store_true",
-                   help="fail unless the stage's index (shells j >= 3) is 'present': A > 0 at n-sigma")
+    require_flags(p, "fail unless the large band (k d_m < 0.5) is 'present': A > 0 at n-sigma",
+                  "fail if the large band is 'present' (the CI deck's rate, where the paper has no quadrupole)")
     p.add_argument("--theory-k-max", type=float,
                    help="require the E_1 quadrupole only on shells with k d_m <= this as well as below "
                         "/validity@k_exceptional (default: k_exceptional alone)")
@@ -97,11 +109,11 @@ def main(argv=None):
         elif a.cmd == "fig6":
             v, rc = figures.fig6(a.theory, a.out)
         elif a.cmd == "spectrum":
-            v, rc = figures.spectrum_fig(a.inputs, a.out, a.n_sigma, a.a_min, a.require_quadrupole)
+            v, rc = figures.spectrum_fig(a.inputs, a.out, a.n_sigma, a.a_min, _requirement(a))
         elif a.cmd == "check":
             return checks.run_check(a.rundir, a.theory, a.spectrum, a.slope_tol, a.r2_min, a.bins,
                                     a.min_strain, a.n_sigma, a.a_min, a.require_quadrupole, a.json,
-                                    a.theory_k_max)
+                                    a.theory_k_max, require_no_quadrupole=a.require_no_quadrupole)
     except (h5io.InputError, OSError) as e:
         print(f"sheardem-plot {a.cmd}: {e}", file=sys.stderr)
         return 2

@@ -90,3 +90,8 @@ def fmt_param(name, v):
     if v is None:
         return f"{name} = ?"
     return f"{name} = {v:g}"
+
+
+def band_text(v):
+    """'large k d_m<0.5: A = 0.43 ± 0.04, present' for a band verdict (analysis.band_verdict)."""
+    return f"{v['label']}: A = {pm(v['A'], v['se'])}, {v['verdict']}"

@@ -8,7 +8,7 @@ from matplotlib.gridspec import GridSpec
 
 from . import analysis as an
 from . import h5io, stage
-from .common import KD, KXD, KYD, out_paths, plt, pm, save, sci_tex
+from .common import KD, KXD, KYD, band_text, out_paths, plt, pm, save, sci_tex
 
 GAMMADOT = r"\dot\gamma t_\mathrm{m}"
 
@@ -54,10 +54,36 @@ def _run_spectrum_numbers(rundir, _cache={}):
                 d.pop("shells")
                 d["file"] = p
                 d["verdict"] = an.spectrum_verdict(sp)
+                d["band_verdicts"] = _verdict_names(an.band_verdicts(sp))
                 _cache[rundir] = d
             except h5io.InputError as e:
                 _cache[rundir] = {"file": p, "note": str(e)}
     return _cache[rundir]
+
+
+def _verdict_names(vs):
+    """{band: verdict word} of band_verdicts (the JSON's compact form)."""
+    return {n: v["verdict"] for n, v in vs.items()}
+
+
+def _bands_text(spec, vs, skip=("large",)):
+    """'box shells 1-2: A = ..., present; meso ...; grain ...' for the bands not in skip."""
+    return "; ".join(band_text(v) for n, v in vs.items() if n not in skip)
+
+
+def _length_text(spec):
+    """'k_half d_m = 0.61 ± 0.05 (systematic 0.02)', or why there is none."""
+    L = spec.length
+    if spec.length_note:
+        return spec.length_note
+    if not np.isfinite(L["k_half"]):
+        return "k_half: none (the large band is not positive, or A(k) never falls to half of it)"
+    return f"k_half d_m = {pm(L['k_half'], L['k_half_se'])} (systematic {L['k_half_systematic']:.2g})"
+
+
+def _grain_weighted_text(spec):
+    return (f"{h5io.GRAIN_WEIGHTED} (not a verdict): {pm(spec.A_j3, spec.A_j3_se)} "
+            f"(systematic {spec.systematic_j3:.2g})")
 
 
 def fig1(inputs, out=None, strains=None, max_arrows=8192, title=None):
@@ -204,20 +230,24 @@ def fig2(inputs, out=None, nsig=3.0, a_min=0.05, kmax=None):
         if c == 0:
             ax.set_ylabel(KYD)
         v = an.spectrum_verdict(s, nsig, a_min)
+        vs = an.band_verdicts(s, nsig, a_min)
         li = letters[r * ncol + c]
-        ax.set_title(f"({li}) " + _deck_label(s.phi, s.rate) + "\n" + f"A = {pm(s.A, s.A_se)}"
-                     + (f"  ({v['z']:.1f}σ)" if np.isfinite(v["z"]) else ""), fontsize=9)
+        title = f"({li}) " + _deck_label(s.phi, s.rate) + "\n" + band_text(v)
+        ax.set_title(title, fontsize=9)
         num = s.anisotropy_summary()
         num.pop("shells")
-        panels.append({"panel": li, "file": os.path.abspath(s.path), "phi0": s.phi, "rate": s.rate,
+        panels.append({"panel": li, "title": title, "file": os.path.abspath(s.path), "phi0": s.phi, "rate": s.rate,
                        "label_source": s.label_source, "n_particles": s.n_particles,
-                       "box_length": s.box_length, **num, "error_note": s.error_note(), "verdict": v})
+                       "box_length": s.box_length, **num, "error_note": s.error_note(), "verdict": v,
+                       "band_verdicts": _verdict_names(vs), "other_bands_text": _bands_text(s, vs),
+                       "length_text": _length_text(s), "grain_weighted_text": _grain_weighted_text(s)})
     cax = fig.add_subplot(gs[:, ncol])
     fig.colorbar(im, cax=cax, label=r"$\log_{10} E(\mathbf{k})$  [$m\,d_\mathrm{m}^4/t_\mathrm{m}^2$]")
     png, _ = out_paths(out, inputs[0], "fig2.png")
-    desc = "; ".join(f"({p['panel']}) phi0 = {p['phi0']}, gammadot t_m = {p['rate']}: A(j >= 3) = "
-                     f"{pm(p['anisotropy_index'], p['anisotropy_index_se'])} (systematic {p['systematic']:.2g}; "
-                     f"{p['error_note']}), {p['verdict']['text']}"
+    desc = "; ".join(f"({p['panel']}) phi0 = {p['phi0']}, gammadot t_m = {p['rate']}: {band_text(p['verdict'])} "
+                     f"(shells {p['verdict']['shells']}, knot systematic {p['verdict']['systematic']:.2g}, "
+                     f"A/sigma = {p['verdict']['z']:.2f}; {p['error_note']}), {p['verdict']['text']}; other bands: "
+                     f"{p['other_bands_text']}; {p['length_text']}; {p['grain_weighted_text']}"
                      for p in panels)
     verdict = (f"log10 E(k) of {len(panels)} spectrum file(s) on one colour scale "
                f"[{vmin:.2f}, {vmax:.2f}]: {desc}. Wrote {png}.")
@@ -229,9 +259,64 @@ def fig2(inputs, out=None, nsig=3.0, a_min=0.05, kmax=None):
 # =============================================================================================
 # the spectrum subcommand: isotropic E(k), shell anisotropy, verdict
 
-def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
-    """(a) the isotropic E(k), (b) the stage's per-shell A_j and index; the verdict. With require:
-    exit status 1 unless every file's verdict is 'present'."""
+BAND_STYLE = {"box": ("0.55", ":"), "large": ("tab:green", "-"), "meso": ("tab:orange", "--"),
+              "grain": ("tab:purple", "-.")}
+
+
+def _shell_span(spec, b):
+    """k range drawn for a band: half a shell spacing beyond its first and last shells (None if empty)."""
+    if b["missing"] or b["shells"] == "none" or b["shell_first"] is None:
+        return None
+    a = spec.aniso
+    dk = float(a["k"][0] / a["shell"][0]) if len(a["k"]) else float("nan")
+    return (b["shell_first"] - 0.5) * dk, (b["shell_last"] + 0.5) * dk
+
+
+def _draw_bands(ax, spec, vs, col, prefix, shade):
+    """Panel (b): the bands shaded (shade: for the first file only), each band's index ± se as a
+    segment over its shells (colour col; None: the band's), k_half as a vertical line."""
+    for n, v in vs.items():
+        span = _shell_span(spec, spec.bands[n])
+        if span is None:
+            continue
+        bc, ls = BAND_STYLE[n]
+        if shade and n != "box":
+            ax.axvspan(*span, color=bc, alpha=0.08, lw=0, zorder=0)
+        if shade and n == "box":
+            ax.axvspan(*span, facecolor="none", edgecolor=bc, hatch="//", alpha=0.4, lw=0, zorder=0)
+        if np.isfinite(v["A"]):
+            ax.hlines(v["A"], *span, color=col or bc, ls=ls, lw=1.8, label=prefix + band_text(v))
+            if np.isfinite(v["se"]):
+                ax.fill_between(span, v["A"] - v["se"], v["A"] + v["se"], color=bc, alpha=0.25, lw=0)
+    if np.isfinite(spec.k_half):
+        ax.axvline(spec.k_half, color=col or "k", ls=(0, (4, 2)), lw=1.0,
+                   label=prefix + rf"$k_{{1/2}} d_\mathrm{{m}}$ = {pm(spec.k_half, spec.k_half_se)}")
+
+
+def _require_mode(require):
+    """None, 'present' (--require-quadrupole) or 'not present' (--require-no-quadrupole)."""
+    return "present" if require is True else (require or None)
+
+
+def _rejections(out_specs, require):
+    """The files a requirement on the large-band verdict rejects: [(spec json, why)]."""
+    bad = []
+    for o in out_specs:
+        if require == "present" and o["verdict"] != "present":
+            bad.append((o, f"verdict {o['verdict']}, --require-quadrupole needs 'present'"))
+        elif require == "not present" and o["verdict"] == "present":
+            bad.append((o, "verdict present, --require-no-quadrupole needs anything but 'present'"))
+        elif require == "not present" and not np.isfinite(o["headline"]["A"]):
+            bad.append((o, "no finite large-band A: nothing to judge, --require-no-quadrupole needs a number"))
+    return bad
+
+
+def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=None):
+    """(a) the isotropic E(k), (b) the stage's per-shell A_j(k d_m) with the bands shaded, each
+    band's index and k_half; the verdict, from the large band. require: 'present' (or True) ->
+    exit status 1 unless every file's large band is 'present'; 'not present' -> exit 1 if one is
+    'present' or has no finite large-band A."""
+    require = _require_mode(require)
     specs = [h5io.label_spectrum(h5io.Spectrum(os.path.join(p, "spectrum.h5") if os.path.isdir(p) else p))
              for p in inputs]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.0))
@@ -245,24 +330,26 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
         ax1.errorbar(s.shell_k[ok], s.shell_E[ok], yerr=s.shell_E_se[ok], fmt="o", ms=3, color=col,
                      capsize=2, lw=0.8, label=lab)
         a = s.aniso
+        v = an.spectrum_verdict(s, nsig, a_min)
+        vs = an.band_verdicts(s, nsig, a_min)
         fa = np.isfinite(a["A"]) & np.isfinite(a["A_se"]) & (a["k"] > 0)
         ax2.errorbar(a["k"][fa], a["A"][fa], yerr=a["A_se"][fa], fmt="o", ms=3, color=col, capsize=2, lw=0.8,
-                     label=f"stage fit per shell; index (j >= 3) A = {pm(s.A, s.A_se)}")
+                     label=r"stage $A_j$ per shell" + (f" ({i + 1})" if len(specs) > 1 else ""), zorder=3)
+        many = len(specs) > 1
+        _draw_bands(ax2, s, vs, col if many else None, f"({i + 1}) " if many else "", shade=(i == 0))
         fl = np.isfinite(s.shell_A_legacy) & (s.shell_k > 0)
         ax2.plot(s.shell_k[fl], s.shell_A_legacy[fl], "x", color=col, ms=3, alpha=0.45,
                  label="legacy ratio 2<E cos4θ>/<E> (biased)" if i == 0 else None)
-        k3 = a["k"][a["shell"] >= 3]
-        if k3.size and np.isfinite(s.A) and np.isfinite(s.A_se):
-            ax2.fill_between([k3.min(), k3.max()], s.A - s.A_se, s.A + s.A_se, color=col, alpha=0.15, lw=0)
-        v = an.spectrum_verdict(s, nsig, a_min)
         z_sh = np.asarray(a["A"]) / np.asarray(a["A_se"])
         sig = np.isfinite(z_sh) & (np.abs(z_sh) > 2)
         summ = s.anisotropy_summary()
         out_specs.append({"file": os.path.abspath(s.path), "phi0": s.phi, "rate": s.rate,
                           "label_source": s.label_source, "n_particles": s.n_particles,
                           "strain_window": [s.strain_min, s.strain_max], **summ,
-                          "error_note": s.error_note(),
-                          "z": v["z"], "verdict": v["verdict"], "verdict_text": v["text"],
+                          "error_note": s.error_note(), "verdict_band": "large",
+                          "z": v["z"], "verdict": v["verdict"], "verdict_text": v["text"], "verdict_detail": v,
+                          "band_verdicts": vs, "other_bands_text": _bands_text(s, vs),
+                          "length_text": _length_text(s), "grain_weighted_text": _grain_weighted_text(s),
                           "isotropic_shells": {"k": s.shell_k, "E": s.shell_E, "E_se": s.shell_E_se},
                           "legacy_shells_biased": {"k": s.shell_k, "anisotropy": s.shell_A_legacy,
                                                    "anisotropy_se": s.shell_A_legacy_se},
@@ -280,32 +367,35 @@ def spectrum_fig(inputs, out=None, nsig=3.0, a_min=0.05, require=False):
         ax2.set_xscale("log")
     else:
         ax2.text(0.5, 0.5, "no finite per-shell A in the file(s)", transform=ax2.transAxes, ha="center")
+    if specs[0].bands_note:
+        ax2.text(0.02, 0.02, "no bands in the file (older sheardem)", transform=ax2.transAxes, fontsize=7)
     ax2.set_xlabel(KD)
     ax2.set_ylabel(r"shell anisotropy $A_j$")
-    ax2.set_title(r"(b) $\ln E = s(\ln|n|) + \ln(1 + A_j\cos 4\theta)$; $A > 0$: quadrupole", fontsize=9)
-    ax2.legend(loc="best", fontsize=7)
+    ax2.set_title(r"(b) $\ln E = s(\ln|n|) + \ln(1 + A_j\cos 4\theta)$; $A > 0$: quadrupole" + "\n"
+                  "shaded: bands (hatched: box); lines: band index ± se", fontsize=8.5)
+    ax2.legend(loc="upper left", bbox_to_anchor=(-0.05, -0.16), fontsize=6.5, ncol=2)
     for a_ in (ax1, ax2):
         a_.xaxis.set_major_formatter(plt.FuncFormatter(lambda v, _: f"{v:g}"))
         a_.xaxis.set_minor_formatter(plt.FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}".lstrip("0.")[:1] in ("2", "5") else ""))
     png, _ = out_paths(out, inputs[0], "spectrum.png")
     verdict = " ".join(
-        f"{o['file']}: the spectrum stage's anisotropy index over shells j >= 3 A = "
-        f"{pm(o['anisotropy_index'], o['anisotropy_index_se'])} (knot-spacing systematic {o['systematic']:.2g}; "
-        f"{o['error_note']}), A/sigma = {o['z']:.2f} -> {o['verdict_text']}. Over j >= 1: "
-        f"{pm(o['index_j1'], o['index_j1_se'])}; model-free cross-check (shells >= 5): "
-        f"{pm(o['cross_check_index'], o['cross_check_index_se'])}; {o['shells_significant_2se']} of "
+        f"{o['file']}: the large band {o['verdict_detail']['label']} (shells {o['verdict_detail']['shells']}) "
+        f"A = {pm(o['headline']['A'], o['headline']['A_se'])} (knot-spacing systematic "
+        f"{o['headline']['systematic']:.2g}; {o['error_note']}), A/sigma = {o['z']:.2f} -> {o['verdict_text']}. "
+        f"Other bands: {o['other_bands_text']}. {o['length_text']}. Per shell: {o['shells_significant_2se']} of "
         f"{o['shells_total']} shells beyond 2 se, {o['shells_significant_positive']} of them positive. "
+        f"{o['grain_weighted_text']}; over j >= 1: {pm(o['index_j1'], o['index_j1_se'])}; model-free "
+        f"cross-check (shells >= 5): {pm(o['cross_check_index'], o['cross_check_index_se'])}. "
         f"Legacy ratio (lattice-biased, not a verdict): {pm(o['legacy_index_biased'], o['legacy_index_biased_se'])}."
         for o in out_specs) + f" Wrote {png}."
-    save(fig, png, {"figure": "spectrum", "n_sigma": nsig, "a_min": a_min, "spectra": out_specs}, verdict)
-    rc = 0
-    if require:
-        bad = [o for o in out_specs if o["verdict"] != "present"]
-        for o in bad:
-            verdict += (f" REJECTED (--require-quadrupole): {o['file']}: A = {pm(o['anisotropy_index'], o['anisotropy_index_se'])}"
-                        f", verdict {o['verdict']}.")
-        rc = 1 if bad else 0
-    return verdict, rc
+    save(fig, png, {"figure": "spectrum", "n_sigma": nsig, "a_min": a_min, "requirement": require,
+                    "spectra": out_specs}, verdict)
+    bad = _rejections(out_specs, require)
+    flag = "--require-quadrupole" if require == "present" else "--require-no-quadrupole"
+    for o, why in bad:
+        verdict += (f" REJECTED ({flag}): {o['file']}: large band A = "
+                    f"{pm(o['headline']['A'], o['headline']['A_se'])}, {why}.")
+    return verdict, 1 if bad else 0
 
 
 # =============================================================================================
@@ -473,13 +563,15 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     unavailable = {n: r["unavailable"] for n, r in res.items() if "unavailable" in r}
     res_ok = {n: r for n, r in res.items() if "unavailable" not in r}
     th = {n: r["th"] for n, r in res_ok.items()}
-    comps = {n: {"shells": r["md"][0][0], "summary": r["md"][0][1], "theory_index_j3": r["th"]["index_j3"],
+    comps = {n: {"shells": r["md"][0][0], "summary": r["md"][0][1], "theory_grain_weighted_index_j3": r["th"]["index_j3"],
+                 "theory_bands": r["th"]["bands"],
                  "theory_converged": r["th"]["converged"], "validity": r["validity"]} for n, r in res_ok.items()}
     members = []
     for p in band_paths:
         bt = h5io.Theory(p)
         members.append((bt, _agreements(bt, p, [s] + seeds)[0]))
     table = agreement_table(t, res, members, main_is_mean=bool(s.n_seeds))
+    md_v = an.spectrum_verdict(s)  # the MD headline: the large band
 
     fig = plt.figure(figsize=(15, 11.5))
     gs = GridSpec(3, 4, figure=fig, height_ratios=[1.0, 1.0, 0.9], hspace=0.42, wspace=0.5)
@@ -547,7 +639,7 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     # (g) the stage's per-shell A_j of the MD and of each theory construction
     ax3 = fig.add_subplot(gs[1, 2:4])
     ax3.errorbar(s.aniso["k"], s.aniso["A"], yerr=s.aniso["A_se"], fmt="o", ms=4, color="C0", capsize=2,
-                 label=rf"MD $A_j$ (index $j \geq 3$: {pm(s.A, s.A_se)})")
+                 label=rf"MD $A_j$ ({band_text(md_v)})")
     styles = {"paper E1": ("C3", "s-"), "exact E1": ("C2", "^-"), "fluctuation E": ("C4", "d-")}
     for name, r in th.items():
         c, fmt_ = styles[name]
@@ -624,7 +716,8 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
     summ = {"n_shells": len(rows), "n_md_resolved_2se": len(resolved),
             "sign_agrees_resolved": int(sum(r["sign_agrees"] for r in resolved)),
             "theory_usable": val["usable"], "theory_validity": val["reason"], **paper["summary"]}
-    parts = [f"Fig. 3: MD index A(j >= 3) = {pm(s.A, s.A_se)} (systematic {s.systematic:.2g}; {s.error_note()}); "
+    parts = [f"Fig. 3: MD {band_text(md_v)} (shells {md_v['shells']}, knot systematic {md_v['systematic']:.2g}; "
+             f"{s.error_note()}; {_grain_weighted_text(s)}); "
              f"{len(rows)} MD shells inside the theory's k d_m <= {km_th:.3g}, {len(resolved)} resolved at 2 se; "
              f"the sign of paper E_1's cos 4 theta amplitude (same stage estimator) agrees on "
              f"{summ['sign_agrees_resolved']} of the resolved ones."]
@@ -640,10 +733,13 @@ def fig3(spec_path, theory_path, out=None, band_paths=(), seed_paths=()):
                     "k_range": km, "md_k_max": km_md,
                     "theory_k_max": km_th, "md_box_length": s.box_length, "theory_box_length": t.box_length,
                     "md": {k: v for k, v in s.anisotropy_summary().items()},
-                    "md_anisotropy_index": s.A, "md_anisotropy_index_se": s.A_se,
+                    "md_headline": md_v, "md_band_verdicts": _verdict_names(an.band_verdicts(s)),
+                    "md_grain_weighted_index_j3": {"A": s.A_j3, "A_se": s.A_j3_se, "label": h5io.GRAIN_WEIGHTED},
                     "theory_validity_attributes": t.validity, "theory_maps": th_stats,
                     "theory_anisotropy": {n: {"k": r["shells"]["k"], "A": r["shells"]["A"], "A_se": r["shells"]["A_se"],
-                                              "index_j3": r["index_j3"], "converged": r["converged"]}
+                                              "bands": r["bands"], "k_half": r["k_half"],
+                                              "k_half_systematic": r["k_half_systematic"],
+                                              "grain_weighted_index_j3": r["index_j3"], "converged": r["converged"]}
                                           for n, r in th.items()},
                     "a_floor": an.A_FLOOR, "agreement": table, "theory_maps_unavailable": unavailable,
                     "comparisons": comps, "shells": rows, "summary": summ}, verdict)

@@ -1,8 +1,9 @@
 """Readers for sheardem's documented HDF5 files (and nothing else).
 
 Snapshot: docs/output-format.md (format "sheardem-snapshot", version 1).
-Spectrum: docs/spectrum.md (format "sheardem-spectrum", version 2: the stage's unbiased anisotropy;
-          version 1 files are refused, their anisotropy is the biased ratio).
+Spectrum: docs/spectrum.md (format "sheardem-spectrum", version 2: the stage's unbiased anisotropy,
+          per shell and per band of k d_m; version 1 files are refused, their anisotropy is the
+          biased ratio; version 2 files written before the bands load with the bands NaN and a note).
 Theory:   docs/theory.md (format "sheardem-theory", version 1; recognised by its root attribute
           stage = "theory", which the files written before the format attribute carry too).
 Sweep:    docs/plots.md (format "sheardem-sweep": parameters, point_dirs, /points/values).
@@ -134,6 +135,62 @@ def _scalar(f, name):
     return float(np.asarray(f[name][()]).reshape(-1)[0])
 
 
+BANDS = ("box", "large", "meso", "grain")  # /anisotropy/bands/<name> (docs/spectrum.md)
+HEADLINE_BAND = "large"  # k d_m < e0 (0.5): the paper's quadrupole; every verdict is its
+BAND_FIELDS = ("A", "A_se", "A_se_fit", "A_se_jackknife", "systematic")
+NO_BANDS = ("no /anisotropy/bands in the file (written before the per-band anisotropy): the band "
+            "indices are NaN; re-run sheardem spectrum (or the run) with a current sheardem")
+NO_LENGTH = "no /anisotropy/length in the file (written before the anisotropy length): k_half is NaN"
+GRAIN_WEIGHTED = "grain-weighted index, shells j >= 3"  # /anisotropy_index: never the headline
+
+
+def _missing_band():
+    """A band the file does not have (an older file): NaN numbers, no shells, missing = True."""
+    nan = float("nan")
+    d = {k: nan for k in BAND_FIELDS}
+    d.update(k_min=nan, k_max=nan, shell_first=None, shell_last=None, shells=None, missing=True)
+    return d
+
+
+def read_band(g, name):
+    """One /anisotropy/bands/<name> group of spectrum.h5: A, A_se (quoted: the larger of fit and
+    jackknife), A_se_fit, A_se_jackknife, systematic (knot spacing), k_min, k_max (1/d_m), its
+    shells (shell_first, shell_last, shells "1-9" or "none": then A is NaN). KeyError if absent."""
+    where = f"/anisotropy/bands/{name}"
+    if name not in g:
+        raise KeyError(where)
+    b = g[name]
+    for k in BAND_FIELDS:
+        if k not in b:
+            raise KeyError(f"{where}/{k}")
+    for k in ("k_min", "k_max", "shell_first", "shell_last", "shells"):
+        if k not in b.attrs:
+            raise KeyError(f"{where}@{k}")
+    d = {k: _scalar(b, k) for k in BAND_FIELDS}
+    d.update(k_min=_attr_float(b.attrs, "k_min"), k_max=_attr_float(b.attrs, "k_max"),
+             shell_first=int(_attr_float(b.attrs, "shell_first")), shell_last=int(_attr_float(b.attrs, "shell_last")),
+             shells=_attr_str(b.attrs["shells"]), missing=False)
+    return d
+
+
+def read_bands(f):
+    """{name: band} for the four bands, and a note (None, or why they are NaN: an older file)."""
+    if "anisotropy/bands" not in f:
+        return {n: _missing_band() for n in BANDS}, NO_BANDS
+    return {n: read_band(f["anisotropy/bands"], n) for n in BANDS}, None
+
+
+def read_length(f):
+    """The anisotropy length /anisotropy/length (k_half, k_half_se, k_half_systematic) and a note."""
+    keys = ("k_half", "k_half_se", "k_half_systematic")
+    if "anisotropy/length" not in f:
+        return {k: float("nan") for k in keys}, NO_LENGTH
+    for k in keys:
+        if k not in f["anisotropy/length"]:
+            raise KeyError(f"/anisotropy/length/{k}")
+    return {k: _scalar(f["anisotropy/length"], k) for k in keys}, None
+
+
 SPECTRUM_V1 = ("written by an older sheardem (spectrum format_version 1: its anisotropy is the "
                "lattice-biased ratio 2<E cos4t>/<E> with errors that ignore time correlation): "
                "re-run sheardem spectrum (or the run) with a current sheardem")
@@ -161,9 +218,10 @@ class Spectrum:
                 # the old per-shell ratio, biased on the lattice: kept only as `legacy`
                 self.shell_A_legacy = f["shells/anisotropy_legacy"][:]
                 self.shell_A_legacy_se = f["shells/anisotropy_legacy_se"][:]
-                # the unbiased index over shells j >= 3 with its honest se (docs/spectrum.md)
-                self.A = _scalar(f, "anisotropy_index")
-                self.A_se = _scalar(f, "anisotropy_index_se")
+                # the grain-weighted index over shells j >= 3 (89 % of its weight at k d_m > 1):
+                # quoted under that name, never the headline (the large band is)
+                self.A_j3 = _scalar(f, "anisotropy_index")
+                self.A_j3_se = _scalar(f, "anisotropy_index_se")
                 g = f["anisotropy"]
                 self.aniso = {k: g[k][:] for k in ("shell", "k", "A", "A_se", "A_se_fit", "A_se_jackknife")}
                 for k in ("index_j1", "index_j1_se", "index_j3", "index_j3_se", "index_j3_h07",
@@ -176,6 +234,9 @@ class Spectrum:
                 self.aniso["converged"] = bool(int(_attr_float(g.attrs, "converged")))
                 self.errors = {k: _scalar(f, f"errors/{k}") for k in
                                ("tau_int", "n_effective", "n_blocks", "block_length", "blocks_long_enough")}
+                # the bands (the headline: large) and the anisotropy length; NaN + note when absent
+                self.bands, self.bands_note = read_bands(f)
+                self.length, self.length_note = read_length(f)
             except KeyError as e:
                 raise InputError(f"{path}: missing dataset or attribute {e} (docs/spectrum.md, "
                                  "format_version 2 layout)") from None
@@ -190,14 +251,35 @@ class Spectrum:
             self.phi = _attr_float(a, "phi", _attr_float(a, "phi0"))
             self.rate = _attr_float(a, "rate", _attr_float(a, "shear_rate"))
             self.n_seeds = int(np.asarray(a.get("n_seeds", 0)).reshape(-1)[0]) or None
-        self.systematic = self.aniso["systematic"]
+        self.systematic_j3 = self.aniso["systematic"]
+        self.large = self.bands[HEADLINE_BAND]
+        self.k_half = self.length["k_half"]
+        self.k_half_se = self.length["k_half_se"]
         self.label_source = "attributes" if (self.phi is not None and self.rate is not None) else None
 
     def anisotropy_summary(self):
-        """The stage's numbers every figure JSON and check quotes (one dict)."""
+        """The stage's numbers every figure JSON and check quotes (one dict), in this order: the
+        per-shell A(k) (`shells`, the primary output), the bands (`bands`; `headline` = the large
+        band, the one every verdict reads), the anisotropy length, the grain-weighted j >= 3 index
+        under that name, then the error bookkeeping. The flat keys anisotropy_index(_se),
+        shells_used, systematic, index_j1/j3* are that grain-weighted index and its relatives, kept
+        for older readers (`flat_keys` says so)."""
         a, e = self.aniso, self.errors
-        return {"anisotropy_index": self.A, "anisotropy_index_se": self.A_se,
-                "shells_used": "j >= 3", "systematic": self.systematic,
+        L = self.large
+        return {"shells": {"j": a["shell"], "k": a["k"], "A": a["A"], "A_se": a["A_se"],
+                           "A_se_fit": a["A_se_fit"], "A_se_jackknife": a["A_se_jackknife"]},
+                "bands": {n: dict(b) for n, b in self.bands.items()}, "bands_note": self.bands_note,
+                "headline": {"band": HEADLINE_BAND, "A": L["A"], "A_se": L["A_se"], "systematic": L["systematic"],
+                             "k_min": L["k_min"], "k_max": L["k_max"], "shells": L["shells"]},
+                "anisotropy_length": dict(self.length, note=self.length_note),
+                "grain_weighted_index_j3": {"label": GRAIN_WEIGHTED + " (not the headline, no verdict)",
+                                            "A": self.A_j3, "A_se": self.A_j3_se,
+                                            "systematic": self.systematic_j3},
+                "flat_keys": "anisotropy_index, anisotropy_index_se, shells_used, systematic, index_j1*, "
+                             "index_j3*: the " + GRAIN_WEIGHTED + " and its relatives (older readers); "
+                             "the headline and every verdict: bands.large",
+                "anisotropy_index": self.A_j3, "anisotropy_index_se": self.A_j3_se,
+                "shells_used": "j >= 3", "systematic": self.systematic_j3,
                 "index_j1": a["index_j1"], "index_j1_se": a["index_j1_se"],
                 "index_j3": a["index_j3"], "index_j3_se": a["index_j3_se"],
                 "index_j3_h07": a["index_j3_h07"], "index_j3_h14": a["index_j3_h14"],
@@ -208,9 +290,7 @@ class Spectrum:
                 "n_blocks": e["n_blocks"], "block_length_samples": e["block_length"],
                 "blocks_long_enough": bool(e["blocks_long_enough"] >= 0.5),
                 "n_samples": self.n_samples, "n_seeds": self.n_seeds,
-                "se_over": "seeds" if self.n_seeds else "block jackknife / fit residual (larger)",
-                "shells": {"j": a["shell"], "k": a["k"], "A": a["A"], "A_se": a["A_se"],
-                           "A_se_fit": a["A_se_fit"], "A_se_jackknife": a["A_se_jackknife"]}}
+                "se_over": "seeds" if self.n_seeds else "block jackknife / fit residual (larger)"}
 
     def error_note(self):
         """One line on how honest the se is: seeds, or tau_int, n_eff and the block length."""

@@ -30,10 +30,26 @@ def _floats(d, key):
     return float(d[key]) if d.get(key) is not None else float("nan")
 
 
+BAND_NAMES = ("box", "large", "meso", "grain")
+
+
+def _bands(d):
+    """The "bands" object of `sheardem anisotropy` as {name: {"A", "A_se", "systematic", "k_min",
+    "k_max", "shells": [first, last]}}; None when the binary prints none (an older sheardem)."""
+    b = d.get("bands")
+    if b is None:
+        return None
+    return {n: {"A": _floats(b[n], "A"), "A_se": _floats(b[n], "A_se"), "systematic": _floats(b[n], "systematic"),
+                "k_min": _floats(b[n], "k_min"), "k_max": _floats(b[n], "k_max"),
+                "shells": [int(x) for x in b[n]["shells"]]} for n in BAND_NAMES}
+
+
 def anisotropy_of_map(path, map_name, kx="/spectra/kx", ky="/spectra/ky"):
-    """Per-shell A_j (+ se) and the indices of one 2D map of an HDF5 file, from the C++ stage.
-    Returns {"shells": {"j", "k", "A", "A_se"} (numpy arrays), "index_j1": (A, se),
-    "index_j3": (A, se), "systematic", "cross_check": (A, se), "converged", "map"}."""
+    """Per-shell A_j (+ se), the bands and the indices of one 2D map of an HDF5 file, from the C++
+    stage. Returns {"shells": {"j", "k", "A", "A_se"} (numpy arrays), "bands" ({name: ...}, None
+    from an older binary), "k_half", "k_half_systematic" (NaN when absent), "index_j1": (A, se),
+    "index_j3": (A, se) (the grain-weighted j >= 3 index), "systematic", "cross_check": (A, se),
+    "converged", "map"}."""
     cmd = [binary(), "anisotropy", path, "--map", map_name, "--kx", kx, "--ky", ky]
     try:
         # Kokkos prints an OMP_PROC_BIND advice on stdout when it is unset: keep stdout the JSON
@@ -50,6 +66,8 @@ def anisotropy_of_map(path, map_name, kx="/spectra/kx", ky="/spectra/ky"):
         out = {"map": d.get("map", map_name), "file": d.get("file", path),
                "shells": {k: np.array([float(s[k]) if s.get(k) is not None else np.nan for s in sh])
                           for k in ("j", "k", "A", "A_se")},
+               "bands": _bands(d), "k_half": _floats(d, "k_half"),
+               "k_half_systematic": _floats(d, "k_half_systematic"),
                "index_j1": (_floats(d["index_j1"], "A"), _floats(d["index_j1"], "se")),
                "index_j3": (_floats(d["index_j3"], "A"), _floats(d["index_j3"], "se")),
                "systematic": float(d["systematic"]) if d.get("systematic") is not None else float("nan"),
