@@ -2,6 +2,8 @@
 //  [--rate R] [--mass M] [--strain-min A] [--strain-max B]`: E(k) of the nonaffine velocities
 // of stored configurations (sheardem snapshots, LAMMPS text dumps), time-averaged over them,
 // written to one HDF5 file (docs/spectrum.md).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -28,6 +30,7 @@ struct SpectrumArgs {
   double strain_min = -1, strain_max = -1;
   bool quiet = false;
   std::vector<double> band_edges = {0.5, 1.5};
+  std::string field = "velocity";
 };
 
 // The options as the stage's request (the parsing is here, the stage is src/spectrum/from_files).
@@ -47,6 +50,7 @@ int run_spectrum(const SpectrumArgs& a, const std::string& command_line) {
   r.quiet = a.quiet;
   r.band_edges[0] = a.band_edges[0];
   r.band_edges[1] = a.band_edges[1];
+  r.field = a.field;
   const spectrum::FilesResult res = spectrum::spectrum_from_files(r);
   if (!a.quiet) spectrum::print_spectrum_report(stdout, r, res);
   return 0;
@@ -72,6 +76,9 @@ Command add_spectrum_command(CLI::App& parent) {
   c.app->add_flag("--quiet", args->quiet, "no table on stdout");
   c.app->add_option("--band-edges", args->band_edges, "two k d_m edges e0 e1 of the anisotropy bands (default 0.5 1.5)")
       ->expected(2);
+  c.app->add_option("--field", args->field,
+                    "velocity: E(k) of the nonaffine velocities (default); density: the static structure factor S(k)")
+      ->check(CLI::IsMember({"velocity", "density"}));
   c.run = [args] {
     std::string line = "sheardem spectrum";
     for (const auto& f : args->files) line += " " + f;
@@ -80,7 +87,10 @@ Command add_spectrum_command(CLI::App& parent) {
       if (!(args->mass > 0)) throw std::invalid_argument("--mass must be > 0");
       if (args->grid < 4 || args->grid % 2) throw std::invalid_argument("--grid must be even and >= 4");
       static_cast<void>(spectrum::standard_bands(args->band_edges[0], args->band_edges[1], 1.0, 1));  // --band-edges
-      return run_spectrum(*args, line + " --grid " + std::to_string(args->grid) + " --method " + args->method);
+      const std::string grid = args->k_max > 0 ? " --k-max " + fmt::format("{}", args->k_max)
+                                                : " --grid " + std::to_string(args->grid);
+      return run_spectrum(*args, line + grid + " --method " + args->method +
+                                     " --field " + args->field);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "sheardem spectrum: %s\n", e.what());
       return 2;

@@ -69,13 +69,19 @@ FilesResult spectrum_from_files(const FilesRequest& r) {
         o.grid = res.grid;
         o.band_edges[0] = r.band_edges[0];
         o.band_edges[1] = r.band_edges[1];
-        acc = std::make_unique<SpectrumAccumulator<Exec>>(res.n, res.L, r.mass, o);
+        const double mass = r.field == "density" ? 2.0 / (f.L * f.L) : r.mass;  // E(k) = S(k): from_files.hpp
+        acc = std::make_unique<SpectrumAccumulator<Exec>>(res.n, res.L, mass, o);
       }
       if (f.size() != res.n || std::fabs(f.L - res.L) > 1e-12 * res.L)
         throw std::invalid_argument(f.source + ": N = " + std::to_string(f.size()) + ", L = " +
                                     std::to_string(f.L) + " differ from the first file's N = " +
                                     std::to_string(res.n) + ", L = " + std::to_string(res.L));
-      acc->sample(device_copy(f.x), device_copy(f.y), device_copy(f.vx), device_copy(f.vy), f.offset, f.strain);
+      if (r.field == "density") {
+        acc->sample(device_copy(f.x), device_copy(f.y), device_copy(std::vector<double>(f.x.size(), 1.0)),
+                    device_copy(std::vector<double>(f.x.size(), 0.0)), f.offset, f.strain);
+      } else {
+        acc->sample(device_copy(f.x), device_copy(f.y), device_copy(f.vx), device_copy(f.vy), f.offset, f.strain);
+      }
       ++res.used;
       if (!r.quiet && f.strain < 0)
         std::fprintf(stderr, "%s: removed mean flow rate %.6g, uniform (%.3g, %.3g)\n", f.source.c_str(), f.rate,
@@ -83,7 +89,7 @@ FilesResult spectrum_from_files(const FilesRequest& r) {
     }
   }
   if (!acc || res.used == 0) throw std::invalid_argument("no configuration in the strain window");
-  acc->write(r.out, r.strain_min, r.strain_max, r.source);
+  acc->write(r.out, r.strain_min, r.strain_max, r.source, r.field);
   res.statistics = acc->statistics();
   return res;
 }
@@ -95,8 +101,11 @@ void print_spectrum_report(std::FILE* out, const FilesRequest& r, const FilesRes
   std::fprintf(out, "# sheardem spectrum: %d samples (%d skipped), N = %d, L = %.6g, grid %d, method %s", res.used,
                res.skipped, res.n, L, res.grid, fast ? "fast" : "exact");
   if (fast) std::fprintf(out, ", tolerance %.1e, measured error %.2e", r.tolerance, s.max_error_estimate());
-  std::fprintf(out, "\n# T = m <|c|^2> / 2 = %.6g per particle; L^2 T = %.6g (the large-k plateau)",
-               s.mean_temperature(), L * L * s.mean_temperature());
+  if (r.field == "density")
+    std::fprintf(out, "\n# field: density; the map and shells below are S(k) = |sum exp(-i k.r)|^2 / N (no temperature)");
+  else
+    std::fprintf(out, "\n# T = m <|c|^2> / 2 = %.6g per particle; L^2 T = %.6g (the large-k plateau)",
+                 s.mean_temperature(), L * L * s.mean_temperature());
   const SpectrumSummary sum = s.summary();  // computed again after write(): cheap
   const auto& an = sum.anisotropy;
   const auto& er = sum.errors;

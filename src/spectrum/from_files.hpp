@@ -24,6 +24,10 @@ struct FilesRequest {
   std::string source;                  // the command line, written to the file's `source`
   bool quiet = false;                  // no "removed mean flow" line per LAMMPS frame on stderr
   double band_edges[2] = {kDefaultBandEdges[0], kDefaultBandEdges[1]};  // k d_m (anisotropy.hpp)
+  // "velocity": E(k) of the nonaffine velocities; "density": the static structure factor
+  // S(k) = |sum_i exp(-i k.r_i)|^2 / N of the positions on the same Lees-Edwards lattice, through the
+  // same stage (unit weights and the mass 2 / L^2 make /map/E equal S(k); docs/spectrum.md)
+  std::string field = "velocity";
 };
 
 struct FilesResult {

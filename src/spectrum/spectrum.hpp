@@ -219,8 +219,9 @@ class SpectrumAccumulator {
   std::int64_t samples() const { return stats_.samples(); }
 
   void write(const std::string& path, double strain_min, double strain_max,
-             const std::string& source) const {
+             const std::string& source, const std::string& field = "velocity") const {
     SpectrumMeta m;
+    m.field = field;
     m.method = opt_.method == Method::fast ? "fast" : "exact";
     m.tolerance = opt_.method == Method::fast ? opt_.tolerance : 0.0;
     const EsKernel& k = transform_.kernel();

@@ -42,6 +42,7 @@ struct SpectrumMeta {
   int fine_nx = 0, fine_ny = 0;
   double strain_min = 0, strain_max = 0;
   std::string source;  // deck text or command line
+  std::string field = "velocity";  // "velocity": E(k); "density": S(k) (from_files.hpp)
 };
 
 // The anisotropy of the mean map (anisotropy.hpp) with its errors: the fit's own, the block

@@ -179,6 +179,7 @@ void SpectrumStatistics::write(const std::string& path, const SpectrumMeta& meta
     f.write_attr("/", "strain_min", meta.strain_min);
     f.write_attr("/", "strain_max", meta.strain_max);
     f.write_attr("/", "source", meta.source);
+    f.write_attr("/", "field", meta.field);
     write_grid_and_map(f, s, G, L_);
     write_shells(f, s, shell_count_, n_shells_, L_);
     write_anisotropy(f, s.anisotropy, L_);

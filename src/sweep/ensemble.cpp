@@ -128,7 +128,7 @@ std::string show(const Attr& a) {
 
 // The seeds of one point must sample the same k grid of the same system the same way.
 void check_compatible(const SpectrumFile& ref, const SpectrumFile& s) {
-  for (const char* name : {"n_particles", "box_length", "mass", "grid", "method", "strain_min", "strain_max"}) {
+  for (const char* name : {"n_particles", "box_length", "mass", "grid", "method", "strain_min", "strain_max", "field"}) {
     const Attr *a = ref.attr(name), *b = s.attr(name);
     if ((a == nullptr) != (b == nullptr) || (a && show(*a) != show(*b)))
       throw std::runtime_error(fmt::format("{}: {} = {} differs from {} = {} in {}: the seeds of one point must share "
