@@ -1,22 +1,37 @@
 #!/usr/bin/env python3
-"""The paper's claims at the paper's rates: the numbers behind docs/reproduction.md.
+"""The paper's claims at the paper's rates: the numbers behind docs/reproduction.md (issue 24).
 
-    /usr/bin/python3 tools/reproduction/analyse.py [--out-root out/reproduction] [--json-dir docs/reproduction]
-                                                   [--sheardem build/openmp/bin/sheardem]
+Two stages, so that every JSON is re-derivable from committed files alone:
 
-For every finished run of the decks in inputs/reproduction/ (folders <out-root>/<deck>/<point>/seed<k>/
-holding run.complete and snapshot_*.h5), it runs `sheardem spectrum` on the run's 101 snapshots of
-1 <= strain <= 2 (the stage's own estimator: lattice-unbiased anisotropy, block-jackknife errors; this
-script computes no anisotropy itself) into <run>/spectrum_snapshots.h5, and on each half of the window
-(1-1.5, 1.5-2: do the bands persist?), then reads the files and writes one JSON per figure:
-    <json-dir>/fig1.json   per N:            {phi0, rate, N, seeds, A, A_se, ..., verdict}
-    <json-dir>/fig2.json   per (phi0, rate): the same
-    <json-dir>/dt_check.json                 dt = 0.1 against 0.02
-The verdict is the plot tool's (tools/plot/sheardem_plot/analysis.py: anisotropy_verdict).
+    /usr/bin/python3 tools/reproduction/analyse.py reduce [--out-root out/reproduction] [--data-dir D]
+    /usr/bin/python3 tools/reproduction/analyse.py build  [--data-dir D] [--json-dir docs/reproduction]
+    /usr/bin/python3 tools/reproduction/analyse.py        # both
+
+reduce (needs the runs and the binary): for every finished run of inputs/reproduction/*.toml (folders
+<out-root>/<deck>/<point>/seed<k>/ with run.complete and snapshot_*.h5) it runs `sheardem spectrum` on
+the 101 snapshots of 1 <= strain <= 2 (the stage's estimator: lattice-unbiased A_j per shell, the
+bands box / large / meso / grain, k_half, block-jackknife errors; this script computes no
+anisotropy itself) and on each half of the window, `sheardem spectrum --field density` (S(k)), the
+claims of tools/reproduction/claims.py (exponent, tilt, decorrelation, T trend, profile) and the
+time-series means (T, p, sigma_xy, mu, Z over 1 <= strain <= 2, 10 block means), and writes one
+compact HDF5 per run, D/<deck>/<point>/seed<k>.h5 (default D = docs/reproduction/data):
+    every dataset of the spectrum file but /blocks, the maps as float32; /blocks/E: the block means
+    merged to <= 32 blocks, cropped to |n| <= 1.6 / dk on the half plane a >= 0, float32 (the jackknife
+    inputs of the large and meso bands); /halves/<lo>-<hi>/bands/<name>/{A,A_se}; /structure: S(k)
+    shells, map (float32) and bands; attributes run (JSON: deck values), observables (JSON), claims (JSON).
+build (committed files only): reads D and writes
+    fig1.json (the N series), fig2.json (the 3 x 3 grid at N 16384), dt_paper_rate.json (dt 4e-3 against
+    0.1 at 2.5e-5), dt_check.json (dt 0.02 against 0.1 at 2.5e-4), every point with `bands` (per band:
+    seed mean, se by the seed-ensemble rule, systematic, verdict), `k_half`, `A_k` (per shell, k d_m < 1),
+    the grain-weighted j >= 3 index (not a verdict), observables, claims; and claims.json (one row per
+    claim of the paper, with its number, error and the point it comes from).
+The verdict rule is the plot tool's (tools/plot/sheardem_plot/analysis.py: anisotropy_verdict), on the
+large band.
 """
 import argparse
 import glob
 import json
+import math
 import os
 import subprocess
 import sys
@@ -31,108 +46,339 @@ sys.path.insert(0, os.path.join(ROOT, "tools", "plot"))
 from sheardem_plot import analysis as an  # noqa: E402  (the verdict rule, one place)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import sheardem_stats as st  # noqa: E402  (the seed-ensemble rule, one place)
+import sheardem_summary as summ  # noqa: E402  (the time-series means, one place)
+sys.path.insert(0, HERE)
+import claims as cl  # noqa: E402
 
-K_MAX = 3.2  # as the decks' [spectrum] k_max
+K_MAX = 3.2          # as the decks' [spectrum] k_max
+K_CROP = 1.6         # jackknife inputs kept below this |n| dk (large and meso bands)
+MAX_BLOCKS = 32
+BANDS = ("box", "large", "meso", "grain")
+A_K_MAX = 1.0        # A(k) reported per shell below this k d_m
+DATA = os.path.join(ROOT, "docs", "reproduction", "data")
 
 
-def spectrum(sheardem, run, out, lo, hi):
+# ---------------------------------------------------------------------------------------------
+# reduce: run folders -> compact files
+
+def sheardem_spectrum(sheardem, run, out, lo, hi, field="velocity"):
     if os.path.exists(out) and os.path.getmtime(out) > os.path.getmtime(os.path.join(run, "run.complete")):
         return out
     snaps = sorted(glob.glob(os.path.join(run, "snapshot_*.h5")))
     cmd = [sheardem, "spectrum", *snaps, "--k-max", str(K_MAX), "--strain-min", str(lo), "--strain-max", str(hi),
-           "--out", out, "--quiet"]
+           "--field", field, "--out", out, "--quiet"]
     env = dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "1"), OMP_PROC_BIND="false")
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return out
 
 
-def read(path):
-    with h5py.File(path, "r") as f:
-        a = f["anisotropy"]
-        e = f["errors"]
-        one = lambda g, k: float(np.asarray(g[k]).reshape(-1)[0])  # noqa: E731
-        return {
-            "A": one(f, "anisotropy_index"), "A_se": one(f, "anisotropy_index_se"),
-            "A_se_fit": one(a, "index_j3_se_fit"), "A_se_jackknife": one(a, "index_j3_se_jackknife"),
-            "systematic": one(a, "systematic"), "A_j1": one(a, "index_j1"), "A_j1_se": one(a, "index_j1_se"),
-            "cross_check": one(a, "cross_check_index"), "cross_check_se": one(a, "cross_check_index_se"),
-            "legacy": one(a, "legacy_index"), "tau_int_samples": one(e, "tau_int"),
-            "n_effective": one(e, "n_effective"), "blocks_long_enough": bool(one(e, "blocks_long_enough")),
-            "n_samples": int(f.attrs["n_samples"]), "grid": int(f.attrs["grid"]),
-            "A_shells": [float(x) for x in a["A"][:6]], "A_shells_se": [float(x) for x in a["A_se"][:6]],
-            "k_shells": [float(x) for x in a["k"][:6]],
-        }
-
-
 def run_info(run):
     deck = tomllib.load(open(os.path.join(run, "deck.resolved.toml"), "rb"))
     return {"phi0": deck["system"]["phi"], "rate": deck["shear"]["rate"], "N": deck["system"]["n_particles"],
-            "dt": deck["run"]["dt"], "seed": deck["system"]["seed"], "L": deck["system"]["derived"]["box_length"]}
+            "dt": deck["run"]["dt"], "seed": deck["system"]["seed"], "L": deck["system"]["derived"]["box_length"],
+            "steps": deck["run"]["derived"]["steps"]}
 
 
-def combine(rows):
-    """Seeds of one point: mean of A, se from the within-run errors and, with >= 2 seeds, the scatter."""
-    e = st.seed_ensemble([r["A"] for r in rows], [r["A_se"] for r in rows])
-    return e["mean"], e["se"], e["se_within"], e["se_seeds"]
+def merged_blocks(E, count, max_blocks):
+    """Pairs of consecutive block means merged (count-weighted) until at most max_blocks remain."""
+    E, count = np.asarray(E, float), np.asarray(count, float)
+    while len(count) > max_blocks:
+        n = len(count) // 2 * 2
+        c2 = count[:n].reshape(-1, 2).sum(1)
+        E2 = (E[:n].reshape(-1, 2, E.shape[1]) * count[:n].reshape(-1, 2, 1)).sum(1) / c2[:, None]
+        if n < len(count):
+            E2, c2 = np.vstack([E2, E[n:]]), np.concatenate([c2, count[n:]])
+        E, count = E2, c2
+    return E, count
+
+
+def copy_spectrum(src, dst, prefix=""):
+    """Every dataset of a spectrum file but /blocks into dst (maps as float32), with attributes."""
+    def visit(name, obj):
+        if name.startswith("blocks"):
+            return
+        if isinstance(obj, h5py.Dataset):
+            data = obj[()]
+            if name.startswith("map/") and data.dtype == np.float64:
+                data = data.astype(np.float32)
+            d = dst.create_dataset(prefix + name, data=data, **({"compression": "gzip"} if np.ndim(data) >= 1 and
+                                                                np.size(data) > 64 else {}))
+        else:
+            d = dst.require_group(prefix + name)
+        for k, v in obj.attrs.items():
+            d.attrs[k] = v
+    src.visititems(visit)
+    for k, v in src.attrs.items():
+        (dst[prefix] if prefix else dst).attrs[k] = v
+
+
+def write_compact(path, run, spec, halves, sk, info, observables, claims_out):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = path + ".tmp"
+    with h5py.File(spec, "r") as s, h5py.File(tmp, "w") as f:
+        copy_spectrum(s, f)
+        G = int(s.attrs["grid"])
+        K = G // 2
+        dk = 2 * math.pi / float(s.attrs["box_length"])
+        nc = min(K - 1, int(math.ceil(K_CROP / dk)))
+        E, count = merged_blocks(s["blocks/E"][()], s["blocks/count"][()], MAX_BLOCKS)
+        E = E.reshape(len(count), G, G)[:, K:K + nc + 1, K - nc:K + nc + 1]  # a = 0..nc, b = -nc..nc
+        g = f.create_group("blocks")
+        g.create_dataset("E", data=E.astype(np.float32), compression="gzip")
+        g.create_dataset("count", data=count)
+        g.attrs["rows"] = "a = 0 .. n_crop (half plane; E(-a, -b) = E(a, b))"
+        g.attrs["columns"] = "b = -n_crop .. n_crop"
+        g.attrs["n_crop"] = nc
+        g.attrs["note"] = (f"block means of the map, merged to <= {MAX_BLOCKS} blocks, cropped to |n| dk <= "
+                           f"{K_CROP}: the jackknife inputs of the large and meso bands")
+        for (lo, hi), hp in halves:
+            with h5py.File(hp, "r") as h:
+                for b in BANDS:
+                    for k in ("A", "A_se"):
+                        f.create_dataset(f"halves/{lo}-{hi}/bands/{b}/{k}", data=h[f"anisotropy/bands/{b}/{k}"][()])
+        with h5py.File(sk, "r") as h:
+            for name in ("shells/k", "shells/E", "shells/E_se", "anisotropy/A", "anisotropy/A_se"):
+                f.create_dataset(f"structure/{name}", data=h[name][()])
+            f.create_dataset("structure/map/E", data=h["map/E"][()].astype(np.float32), compression="gzip")
+            for b in BANDS:
+                for k in ("A", "A_se", "systematic"):
+                    f.create_dataset(f"structure/anisotropy/bands/{b}/{k}", data=h[f"anisotropy/bands/{b}/{k}"][()])
+        f.attrs["run"] = json.dumps(dict(info, run=os.path.relpath(run, ROOT)))
+        f.attrs["observables"] = json.dumps(observables)
+        f.attrs["claims"] = json.dumps(claims_out, default=float)
+    os.replace(tmp, path)
+
+
+def observables_of(run):
+    m = summ.run_means(run, 1.0, 2.0)
+    return {k: {"mean": float(v[0]), "se": float(v[1])} for k, v in m.items()}
+
+
+def slim_claims(c):
+    """The claims' numbers without their long curves (the JSON stays readable)."""
+    out = {}
+    for name, v in c.items():
+        if not isinstance(v, dict):
+            continue
+        if name == "decorrelation":
+            out[name] = {k: v[k] for k in ("measures", "k_max_used", "n_max", "spacing") if k in v}
+            for part in ("all", "nx0", "nx_nonzero", "lab_frame"):
+                if part in v:
+                    out[name][part] = {k: x for k, x in v[part].items() if not isinstance(x, list)}
+            out[name]["controls"] = {k: ({kk: x for kk, x in cv.items() if not isinstance(x, list)}
+                                         if isinstance(cv, dict) else cv)
+                                     for k, cv in v.get("controls", {}).items()}
+        elif name == "tilt":
+            out[name] = {"measures": v["measures"], "bands": v["bands"]}
+        elif name == "exponent":
+            out[name] = {k: v[k] for k in ("measures", "band", "shells", "axes", "diagonals", "axes_minus_diagonals",
+                                          "widest_single_power_law") if k in v}
+        elif name == "structure_factor":
+            out[name] = {k: x for k, x in v.items() if k != "low_k"}
+        else:
+            out[name] = {k: x for k, x in v.items() if not isinstance(x, list)}
+    return out
+
+
+def reduce(out_root, data_dir, sheardem):
+    for done in sorted(glob.glob(os.path.join(out_root, "*", "*", "seed*", "run.complete"))):
+        run = os.path.dirname(done)
+        rel = os.path.relpath(run, out_root)
+        dest = os.path.join(data_dir, rel + ".h5")
+        if os.path.exists(dest) and os.path.getmtime(dest) > os.path.getmtime(done):
+            continue
+        info = run_info(run)
+        spec = sheardem_spectrum(sheardem, run, os.path.join(run, "spectrum_snapshots.h5"), 1.0, 2.0)
+        halves = [((lo, hi), sheardem_spectrum(sheardem, run, os.path.join(run, f"spectrum_snapshots_{lo}-{hi}.h5"),
+                                              lo, hi)) for lo, hi in ((1.0, 1.5), (1.5, 2.0))]
+        sk = sheardem_spectrum(sheardem, run, os.path.join(run, "structure_snapshots.h5"), 1.0, 2.0, "density")
+        c = cl.run_all(run, spectrum=spec, sk=sk)
+        c["structure_factor"] = cl.structure_factor_summary(sk)
+        write_compact(dest, run, spec, halves, sk, info, observables_of(run), slim_claims(c))
+        print(f"reduced {rel} -> {os.path.relpath(dest, ROOT)} ({os.path.getsize(dest) / 1e3:.0f} kB)")
+
+
+# ---------------------------------------------------------------------------------------------
+# build: compact files -> JSON
+
+def one(x):
+    return float(np.asarray(x).reshape(-1)[0])
+
+
+def read_compact(path):
+    with h5py.File(path, "r") as f:
+        a = f["anisotropy"]
+        r = json.loads(f.attrs["run"])
+        r["data"] = os.path.relpath(path, ROOT)
+        r["bands"] = {}
+        for b in BANDS:
+            g = a[f"bands/{b}"]
+            r["bands"][b] = {k: one(g[k]) for k in ("A", "A_se", "A_se_fit", "A_se_jackknife", "systematic")}
+            r["bands"][b].update(k_min=float(g.attrs["k_min"]), k_max=float(g.attrs["k_max"]),
+                                 shells=str(g.attrs["shells"]))
+        r["k_half"] = {k: one(a[f"length/{k}"]) for k in ("k_half", "k_half_se", "k_half_systematic")}
+        k, A, se = a["k"][()], a["A"][()], a["A_se"][()]
+        sel = k < A_K_MAX
+        r["A_k"] = {"k": [float(x) for x in k[sel]], "A": [float(x) for x in A[sel]], "A_se": [float(x) for x in se[sel]]}
+        r["grain_weighted_index_j3"] = {"A": one(a["index_j3"]), "A_se": one(a["index_j3_se"]),
+                                        "note": "inverse-variance mean over all shells j >= 3: dominated by k d_m > 1; "
+                                                "not a verdict"}
+        r["legacy_ratio_biased"] = one(a["legacy_index"])
+        r["tau_int_samples"] = one(f["errors/tau_int"])
+        r["n_samples"] = int(np.asarray(f.attrs["n_samples"]).reshape(-1)[0])
+        r["halves"] = []
+        for name in sorted(f["halves"]):
+            lo, hi = (float(x) for x in name.split("-"))
+            r["halves"].append({"strain": [lo, hi], "bands": {b: {k: one(f[f"halves/{name}/bands/{b}/{k}"])
+                                                                   for k in ("A", "A_se")} for b in BANDS}})
+        s = f["structure"]
+        r["structure_factor"] = {"bands": {b: {k: one(s[f"anisotropy/bands/{b}/{k}"]) for k in ("A", "A_se", "systematic")}
+                                           for b in BANDS}}
+        sk, S, Sse = s["shells/k"][()], s["shells/E"][()], s["shells/E_se"][()]
+        for b, (lo, hi) in {"large": (0, 0.5), "meso": (0.5, 1.5)}.items():
+            m = (sk >= lo) & (sk < hi)
+            r["structure_factor"]["bands"][b]["S_mean"] = float(S[m].mean()) if m.any() else float("nan")
+        r["observables"] = json.loads(f.attrs["observables"])
+        r["claims"] = json.loads(f.attrs["claims"])
+    return r
+
+
+def ensemble(values, ses):
+    v = [x for x in values if x is not None and math.isfinite(x)]
+    s = [y for x, y in zip(values, ses) if x is not None and math.isfinite(x)]
+    if not v:
+        return {"mean": float("nan"), "se": float("nan")}
+    e = st.seed_ensemble(v, s)
+    return {"mean": float(e["mean"]), "se": float(e["se"]), "seeds_used": len(v)}
 
 
 def verdict(A, se, syst):
     return an.anisotropy_verdict(A, se, 3.0, 0.05, systematic=syst)
 
 
+def point_of(rows):
+    r0 = rows[0]
+    p = {k: r0[k] for k in ("phi0", "rate", "N", "dt", "L")}
+    p["seeds"] = [r["seed"] for r in rows]
+    p["bands"] = {}
+    for b in BANDS:
+        e = ensemble([r["bands"][b]["A"] for r in rows], [r["bands"][b]["A_se"] for r in rows])
+        syst = max(r["bands"][b]["systematic"] for r in rows)
+        v = verdict(e["mean"], e["se"], syst)
+        p["bands"][b] = {"A": e["mean"], "A_se": e["se"], "systematic": syst, "k_min": r0["bands"][b]["k_min"],
+                         "k_max": r0["bands"][b]["k_max"], "shells": r0["bands"][b]["shells"],
+                         "verdict": v["verdict"], "z": v["z"],
+                         "per_seed": [[r["bands"][b]["A"], r["bands"][b]["A_se"]] for r in rows]}
+    p["verdict"] = p["bands"]["large"]["verdict"]
+    p["verdict_text"] = (f"large band (k d_m < {r0['bands']['large']['k_max']:g}): "
+                         + verdict(p["bands"]["large"]["A"], p["bands"]["large"]["A_se"],
+                                   p["bands"]["large"]["systematic"])["text"])
+    kh = ensemble([r["k_half"]["k_half"] for r in rows], [r["k_half"]["k_half_se"] for r in rows])
+    p["k_half"] = {"k_half": kh["mean"], "k_half_se": kh["se"],
+                   "k_half_systematic": max(r["k_half"]["k_half_systematic"] for r in rows)}
+    nk = min(len(r["A_k"]["k"]) for r in rows)
+    p["A_k"] = {"k": r0["A_k"]["k"][:nk], "A": [], "A_se": []}
+    for j in range(nk):
+        e = ensemble([r["A_k"]["A"][j] for r in rows], [r["A_k"]["A_se"][j] for r in rows])
+        p["A_k"]["A"].append(e["mean"])
+        p["A_k"]["A_se"].append(e["se"])
+    g = ensemble([r["grain_weighted_index_j3"]["A"] for r in rows], [r["grain_weighted_index_j3"]["A_se"] for r in rows])
+    p["grain_weighted_index_j3"] = {"A": g["mean"], "A_se": g["se"], "note": r0["grain_weighted_index_j3"]["note"]}
+    p["observables"] = {k: ensemble([r["observables"][k]["mean"] for r in rows], [r["observables"][k]["se"] for r in rows])
+                        for k in r0["observables"]}
+    p["structure_factor"] = {b: ensemble([r["structure_factor"]["bands"][b]["A"] for r in rows],
+                                         [r["structure_factor"]["bands"][b]["A_se"] for r in rows]) for b in BANDS}
+    for b in ("large", "meso"):
+        p["structure_factor"][b]["S_mean"] = float(np.mean([r["structure_factor"]["bands"][b]["S_mean"] for r in rows]))
+    p["halves"] = [{"strain": h["strain"], "large": ensemble([r["halves"][i]["bands"]["large"]["A"] for r in rows],
+                                                             [r["halves"][i]["bands"]["large"]["A_se"] for r in rows])}
+                   for i, h in enumerate(r0["halves"])]
+
+    def claim(path, se_path):
+        vals, ses = [], []
+        for r in rows:
+            c = r["claims"]
+            try:
+                v, s = c, c
+                for k in path:
+                    v = v[k]
+                for k in se_path:
+                    s = s[k]
+                vals.append(float(v))
+                ses.append(float(s))
+            except (KeyError, TypeError):
+                pass
+        return ensemble(vals, ses) if vals else None
+    p["exponent"] = {w: claim(("exponent", w, "alpha"), ("exponent", w, "alpha_se")) for w in ("shells", "axes", "diagonals")}
+    p["exponent"]["axes_minus_diagonals"] = claim(("exponent", "axes_minus_diagonals", "difference"),
+                                                  ("exponent", "axes_minus_diagonals", "difference_se"))
+    p["exponent"]["band"] = r0["claims"].get("exponent", {}).get("band")
+    p["tilt"] = {b: claim(("tilt", "bands", b, "t"), ("tilt", "bands", b, "t_se")) for b in BANDS}
+    p["decorrelation_strain"] = claim(("decorrelation", "all", "decorrelation_strain"),
+                                      ("decorrelation", "all", "decorrelation_strain_se"))
+    p["decorrelation_controls_passed"] = all(
+        cv.get("passed", False) for r in rows for cv in r["claims"].get("decorrelation", {}).get("controls", {}).values()
+        if isinstance(cv, dict))
+    p["T_trend"] = {"relative_drift": claim(("temperature_trend", "relative_drift"), ("temperature_trend", "relative_drift_se")),
+                    "slope": claim(("temperature_trend", "slope"), ("temperature_trend", "slope_se")),
+                    "verdicts": [r["claims"].get("temperature_trend", {}).get("verdict") for r in rows]}
+    p["profile"] = {"slope_over_rate": claim(("profile", "slope_over_rate"), ("profile", "slope_over_rate_se")),
+                    "r2_min": min((r["claims"].get("profile", {}).get("r2_min", float("nan")) for r in rows),
+                                  default=float("nan"))}
+    p["runs"] = rows
+    return p
+
+
+def build(data_dir, json_dir):
+    points = {}
+    for path in sorted(glob.glob(os.path.join(data_dir, "*", "*", "seed*.h5"))):
+        deck = os.path.relpath(path, data_dir).split(os.sep)[0]
+        r = read_compact(path)
+        key = (deck, r["phi0"], r["rate"], r["N"], r["dt"])
+        points.setdefault(key, []).append(r)
+    figs = {"fig1": [], "fig2": [], "dt_paper_rate": [], "dt_check": []}
+    for (deck, phi, rate, N, dt), rows in sorted(points.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2], kv[0][3], kv[0][4])):
+        rows.sort(key=lambda r: r["seed"])
+        name = "fig1" if deck.startswith("fig1") else "fig2" if deck.startswith("fig2") else deck
+        if name in figs:
+            figs[name].append((deck, rows))
+    # Fig. 1's two decks (seed 1 and seed 2) are one series: one point per N
+    out = {}
+    for name, items in figs.items():
+        merged = {}
+        for deck, rows in items:
+            r0 = rows[0]
+            merged.setdefault((r0["phi0"], r0["rate"], r0["N"], r0["dt"]), []).extend(rows)
+        entries = [point_of(sorted(rows, key=lambda r: r["seed"])) for _, rows in sorted(merged.items())]
+        if not entries:
+            continue
+        out[name] = entries
+        with open(os.path.join(json_dir, f"{name}.json"), "w") as f:
+            json.dump({"figure": name, "command": "tools/reproduction/analyse.py build", "data": os.path.relpath(data_dir, ROOT),
+                       "points": entries}, f, indent=1, default=float)
+        print(f"wrote {os.path.relpath(os.path.join(json_dir, name + '.json'), ROOT)} ({len(entries)} points)")
+        for e in entries:
+            b = e["bands"]
+            print(f"  {name}: phi0 {e['phi0']} rate {e['rate']:g} N {e['N']} dt {e['dt']} seeds {e['seeds']}: "
+                  + "  ".join(f"{n} {b[n]['A']:+.3f}+-{b[n]['A_se']:.3f}" for n in BANDS)
+                  + f"  k_half {e['k_half']['k_half']:.3f}+-{e['k_half']['k_half_se']:.3f} -> {e['verdict']}")
+    return out
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("stage", nargs="?", choices=("reduce", "build", "all"), default="all")
     p.add_argument("--out-root", default=os.path.join(ROOT, "out", "reproduction"))
+    p.add_argument("--data-dir", default=DATA)
     p.add_argument("--json-dir", default=os.path.join(ROOT, "docs", "reproduction"))
     p.add_argument("--sheardem", default=os.environ.get("SHEARDEM_BIN",
                                                          os.path.join(ROOT, "build", "openmp", "bin", "sheardem")))
     a = p.parse_args()
-    os.makedirs(a.json_dir, exist_ok=True)
-    points = {}
-    for done in sorted(glob.glob(os.path.join(a.out_root, "*", "*", "seed*", "run.complete"))):
-        run = os.path.dirname(done)
-        deck_dir = os.path.relpath(run, a.out_root).split(os.sep)[0]
-        info = run_info(run)
-        row = dict(info, run=os.path.relpath(run, ROOT), deck=deck_dir)
-        row.update(read(spectrum(a.sheardem, run, os.path.join(run, "spectrum_snapshots.h5"), 1.0, 2.0)))
-        halves = []
-        for lo, hi in ((1.0, 1.5), (1.5, 2.0)):
-            h = read(spectrum(a.sheardem, run, os.path.join(run, f"spectrum_snapshots_{lo}-{hi}.h5"), lo, hi))
-            halves.append({"strain": [lo, hi], "A": h["A"], "A_se": h["A_se"]})
-        row["halves"] = halves
-        key = (deck_dir, info["phi0"], info["rate"], info["N"], info["dt"])
-        points.setdefault(key, []).append(row)
-        print(f"{row['run']}: A = {row['A']:+.4f} +- {row['A_se']:.4f} (fit {row['A_se_fit']:.4f}, jackknife "
-              f"{row['A_se_jackknife']:.4f}, syst {row['systematic']:.4f}); legacy {row['legacy']:+.3f}; "
-              f"tau_int {row['tau_int_samples']:.2f} samples; halves {halves[0]['A']:+.3f} / {halves[1]['A']:+.3f}")
-
-    figs = {"fig1": [], "fig2": [], "dt_check": []}
-    for (deck_dir, phi, rate, N, dt), rows in sorted(points.items()):
-        A, se, se_within, se_seeds = combine(rows)
-        syst = max(r["systematic"] for r in rows)
-        v = verdict(A, se, syst)
-        entry = {"phi0": phi, "rate": rate, "N": N, "dt": dt, "seeds": [r["seed"] for r in rows], "A": A, "A_se": se,
-                 "A_se_within": se_within, "A_se_seeds": se_seeds, "systematic": syst,
-                 "verdict": v["verdict"], "verdict_text": v["text"],
-                 "legacy": float(np.mean([r["legacy"] for r in rows])),
-                 "tau_int_strain": float(np.mean([r["tau_int_samples"] for r in rows])) * 0.01,
-                 "runs": rows}
-        if deck_dir == "fig1":
-            figs["fig1"].append(entry)
-        elif deck_dir.startswith("fig2"):
-            figs["fig2"].append(entry)
-        elif deck_dir == "dt_check":
-            figs["dt_check"].append(entry)
-    # Fig. 1's N = 8192 point at 2.5e-5 is not in Fig. 2 (N = 16384 there); nothing is shared.
-    for name, entries in figs.items():
-        if not entries:
-            continue
-        with open(os.path.join(a.json_dir, f"{name}.json"), "w") as f:
-            json.dump({"figure": name, "command": "tools/reproduction/analyse.py", "points": entries}, f, indent=1)
-        print(f"wrote {os.path.join(a.json_dir, name + '.json')} ({len(entries)} points)")
-        for e in entries:
-            print(f"  {name}: phi0 {e['phi0']} rate {e['rate']:g} N {e['N']} dt {e['dt']} seeds {e['seeds']}: "
-                  f"A = {e['A']:+.4f} +- {e['A_se']:.4f} (syst {e['systematic']:.4f}) -> {e['verdict_text']}")
+    if a.stage in ("reduce", "all"):
+        reduce(a.out_root, a.data_dir, a.sheardem)
+    if a.stage in ("build", "all"):
+        os.makedirs(a.json_dir, exist_ok=True)
+        build(a.data_dir, a.json_dir)
 
 
 if __name__ == "__main__":
