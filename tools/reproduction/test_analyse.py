@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""CI: the reproduction JSON is re-derivable from the committed reduced files (issue 24).
+
+    /usr/bin/python3 tools/reproduction/test_analyse.py
+
+1. `analyse.py build` on a copy of the committed files of one point (phi0 0.84, 2.5e-5, N 16384, both
+   seeds) gives, for that point, exactly the numbers of the committed docs/reproduction/fig2.json;
+2. the same with one seed's large-band A altered in the copy must NOT agree (the comparison has power);
+3. tools/reproduction/tables.py --check: every generated number and table in README and docs equals
+   the JSON.
+Prints "N passed, M failed".
+"""
+import glob
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+PY = sys.executable
+POINT = ("fig2_low_084", "phi=0.84")
+
+
+def same(a, b, path=""):
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(same(a[k], b[k], f"{path}.{k}") for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(same(x, y, path) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def point(js, phi, rate):
+    for p in json.load(open(js))["points"]:
+        if math.isclose(p["phi0"], phi) and math.isclose(p["rate"], rate):
+            return p
+    return None
+
+
+def rebuild(data, out):
+    subprocess.run([PY, os.path.join(HERE, "analyse.py"), "build", "--data-dir", data, "--json-dir", out],
+                   check=True, stdout=subprocess.DEVNULL)
+    return point(os.path.join(out, "fig2.json"), 0.84, 2.5e-5)
+
+
+def strip(p):
+    """The numbers of a point without the file paths (which name the data folder)."""
+    q = json.loads(json.dumps(p))
+    for r in q.get("runs", []):
+        r.pop("data", None)
+    return q
+
+
+def main():
+    passed = failed = 0
+
+    def check(name, ok, msg=""):
+        nonlocal passed, failed
+        print(("PASS " if ok else "FAIL ") + name + (f": {msg}" if msg and not ok else ""))
+        passed, failed = passed + ok, failed + (not ok)
+
+    committed = point(os.path.join(ROOT, "docs", "reproduction", "fig2.json"), 0.84, 2.5e-5)
+    src = sorted(glob.glob(os.path.join(ROOT, "docs", "reproduction", "data", *POINT, "seed*.h5")))
+    check("committed point and files exist", committed is not None and len(src) >= 1, f"{len(src)} files")
+    if committed is None or not src:
+        print(f"{passed} passed, {failed} failed")
+        sys.exit(1)
+    with tempfile.TemporaryDirectory() as tmp:
+        data = os.path.join(tmp, "data", *POINT)
+        os.makedirs(data)
+        for s in src:
+            shutil.copy(s, data)
+        got = rebuild(os.path.join(tmp, "data"), os.path.join(tmp, "json"))
+        check("build from the committed files reproduces fig2.json's point", same(strip(got), strip(committed)),
+              f"large band {got and got['bands']['large']} vs {committed['bands']['large']}")
+        with h5py.File(os.path.join(data, os.path.basename(src[0])), "r+") as f:
+            f["anisotropy/bands/large/A"][...] = f["anisotropy/bands/large/A"][...] + 0.01
+        bad = rebuild(os.path.join(tmp, "data"), os.path.join(tmp, "json2"))
+        check("a changed file changes the point (the comparison has power)", not same(strip(bad), strip(committed)))
+    r = subprocess.run([PY, os.path.join(HERE, "tables.py"), "--check"], capture_output=True, text=True)
+    check("README and docs numbers equal the JSON (tables.py --check)", r.returncode == 0, r.stdout[-2000:])
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
