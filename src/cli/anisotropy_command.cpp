@@ -54,8 +54,21 @@ int run_anisotropy(const AnisotropyArgs& a) {
   if (shape.size() != 2 || shape[0] != kx.size() || shape[1] != ky.size())
     throw std::invalid_argument(fmt::format("{}: {} must be a {} x {} map (the lengths of {} and {})", a.file, a.map,
                                             kx.size(), ky.size(), a.kx, a.ky));
-  const auto E = f.read_2d<double>(a.map, kx.size(), ky.size());
-  const auto map = spectrum::half_plane_bins(E, lattice_of(kx, a.kx), lattice_of(ky, a.ky));
+  // a float32 map (docs/reproduction/data) is read as such and widened; any other type must be float64
+  std::vector<double> E;
+  if (f.dataset_kind(a.map) == io::AttrKind::floating && f.element_size(a.map) == 4) {
+    const auto E32 = f.read_2d<float>(a.map, kx.size(), ky.size());
+    E.assign(E32.begin(), E32.end());
+  } else {
+    E = f.read_2d<double>(a.map, kx.size(), ky.size());
+  }
+  // the spectrum stage's mean Lees-Edwards shift of each row's k_y, when the file has it (as the stage fits)
+  std::vector<double> shift;
+  if (a.map == "/map/E" && f.exists("/grid/ky_shift_mean")) {
+    shift = f.read_1d<double>("/grid/ky_shift_mean");
+    if (shift.size() != kx.size()) shift.clear();
+  }
+  const auto map = spectrum::half_plane_bins(E, lattice_of(kx, a.kx), lattice_of(ky, a.ky), shift);
   spectrum::FitOptions o;
   o.knot_spacing = a.knot_spacing;
   const auto fit = spectrum::fit_anisotropy(map, o);

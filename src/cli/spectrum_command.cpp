@@ -1,5 +1,6 @@
 // `sheardem spectrum FILES... [--out F] [--grid N | --k-max K] [--tol T] [--method fast|exact]
-//  [--rate R] [--mass M] [--strain-min A] [--strain-max B]`: E(k) of the nonaffine velocities
+//  [--rate R] [--mass M] [--strain-min A] [--strain-max B] [--band-edges E0 E1] [--field velocity|density]`:
+//  E(k) of the nonaffine velocities (or, with --field density, the static structure factor S(k))
 // of stored configurations (sheardem snapshots, LAMMPS text dumps), time-averaged over them,
 // written to one HDF5 file (docs/spectrum.md).
 #include <fmt/format.h>

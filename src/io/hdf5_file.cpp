@@ -38,6 +38,12 @@ struct Type<double> {
   static constexpr const char* name = "float64";
 };
 template <>
+struct Type<float> {  // the reduced reproduction files' maps (read as float, never silently as double)
+  static hid_t mem() { return H5T_NATIVE_FLOAT; }
+  static hid_t file() { return H5T_IEEE_F32LE; }
+  static constexpr const char* name = "float32";
+};
+template <>
 struct Type<std::int64_t> {
   static hid_t mem() { return H5T_NATIVE_INT64; }
   static hid_t file() { return H5T_STD_I64LE; }
@@ -233,6 +239,12 @@ AttrKind H5File::dataset_kind(const std::string& dataset) const {
   }
 }
 
+std::size_t H5File::element_size(const std::string& dataset) const {
+  Handle d = open_dataset(dataset);
+  Handle type(H5Dget_type(d.get()), H5Tclose);
+  return H5Tget_size(type.get());
+}
+
 // ---- datasets ---------------------------------------------------------------------------------
 
 void H5File::write_dataset(const std::string& dataset, hid_t mem_type, hid_t file_type, int rank,
@@ -341,6 +353,7 @@ std::vector<T> H5File::read_2d(const std::string& dataset, std::size_t rows,
       const;                                                                                \
   template std::vector<T> H5File::read_2d<T>(const std::string&, std::size_t, std::size_t) const;
 SHEARDEM_IO_INSTANTIATE(double)
+SHEARDEM_IO_INSTANTIATE(float)
 SHEARDEM_IO_INSTANTIATE(std::int64_t)
 SHEARDEM_IO_INSTANTIATE(std::int32_t)
 SHEARDEM_IO_INSTANTIATE(std::uint64_t)

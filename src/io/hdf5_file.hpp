@@ -69,6 +69,7 @@ class H5File {
   std::vector<hsize_t> shape(const std::string& dataset) const;
   bool is_dataset(const std::string& object) const;        // false for a group (or missing)
   AttrKind dataset_kind(const std::string& dataset) const;  // the stored type's class
+  std::size_t element_size(const std::string& dataset) const;  // the stored type's size in bytes
 
   // Datasets; T is double, std::int64_t, std::int32_t or std::uint64_t. Stored little-endian
   // IEEE / two's complement, so doubles round-trip bit for bit.

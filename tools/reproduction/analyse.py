@@ -23,8 +23,8 @@ build (committed files only): reads D and writes
     fig1.json (the N series), fig2.json (the 3 x 3 grid at N 16384), dt_paper_rate.json (dt 4e-3 against
     0.1 at 2.5e-5), dt_check.json (dt 0.02 against 0.1 at 2.5e-4), every point with `bands` (per band:
     seed mean, se by the seed-ensemble rule, systematic, verdict), `k_half`, `A_k` (per shell, k d_m < 1),
-    the grain-weighted j >= 3 index (not a verdict), observables, claims; and claims.json (one row per
-    claim of the paper, with its number, error and the point it comes from).
+    the grain-weighted j >= 3 index (not a verdict), observables, claims. The claims table of
+    docs/reproduction.md (one row per claim, its numbers and its verdict rule) is tools/reproduction/tables.py.
 The verdict rule is the plot tool's (tools/plot/sheardem_plot/analysis.py: anisotropy_verdict), on the
 large band.
 """

@@ -6,7 +6,9 @@
 1. `analyse.py build` on a copy of the committed files of one point (phi0 0.84, 2.5e-5, N 16384, both
    seeds) gives, for that point, exactly the numbers of the committed docs/reproduction/fig2.json;
 2. the same with one seed's large-band A altered in the copy must NOT agree (the comparison has power);
-3. tools/reproduction/tables.py --check: every generated number and table in README and docs equals
+3. `sheardem anisotropy` (SHEARDEM_BIN, else build/openmp/bin/sheardem) refitting a committed file's
+   float32 mean map gives its stored bands to 1e-3;
+4. tools/reproduction/tables.py --check: every generated number and table in README and docs equals
    the JSON.
 Prints "N passed, M failed".
 """
@@ -84,6 +86,17 @@ def main():
             f["anisotropy/bands/large/A"][...] = f["anisotropy/bands/large/A"][...] + 0.01
         bad = rebuild(os.path.join(tmp, "data"), os.path.join(tmp, "json2"))
         check("a changed file changes the point (the comparison has power)", not same(strip(bad), strip(committed)))
+    sheardem = os.environ.get("SHEARDEM_BIN", os.path.join(ROOT, "build", "openmp", "bin", "sheardem"))
+    env = dict(os.environ, OMP_PROC_BIND="false", OMP_NUM_THREADS="1")
+    fit = subprocess.run([sheardem, "anisotropy", src[0]], capture_output=True, text=True, env=env)
+    ok = fit.returncode == 0
+    if ok:
+        bands = json.loads(fit.stdout)["bands"]
+        with h5py.File(src[0], "r") as f:
+            stored = {b: float(f[f"anisotropy/bands/{b}/A"][0]) for b in bands}
+        ok = all(abs(bands[b]["A"] - stored[b]) < 1e-3 for b in bands)
+    check("sheardem anisotropy refits a committed file's map to its stored bands (1e-3)", ok,
+          fit.stderr[-500:] if fit.returncode else f"{bands} vs {stored}")
     r = subprocess.run([PY, os.path.join(HERE, "tables.py"), "--check"], capture_output=True, text=True)
     check("README and docs numbers equal the JSON (tables.py --check)", r.returncode == 0, r.stdout[-2000:])
     print(f"{passed} passed, {failed} failed")
