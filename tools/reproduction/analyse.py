@@ -16,12 +16,12 @@ claims of tools/reproduction/claims.py (exponent, tilt, decorrelation, T trend, 
 time-series means (T, p, sigma_xy, mu, Z over 1 <= strain <= 2, 10 block means), and writes one
 compact HDF5 per run, D/<deck>/<point>/seed<k>.h5 (default D = docs/reproduction/data):
     every dataset of the spectrum file but /blocks, the maps as float32; /blocks/E: the block means
-    merged to <= 32 blocks, cropped to |n| <= 1.6 / dk on the half plane a >= 0, float32 (the jackknife
+    merged to <= 20 blocks, cropped to |n| <= 1.6 / dk on the half plane a >= 0, float32 (the jackknife
     inputs of the large and meso bands); /halves/<lo>-<hi>/bands/<name>/{A,A_se}; /structure: S(k)
-    shells, map (float32) and bands; attributes run (JSON: deck values), observables (JSON), claims (JSON).
+    shells, per-shell A and bands; attributes run (JSON: deck values), observables (JSON), claims (JSON).
 build (committed files only): reads D and writes
     fig1.json (the N series), fig2.json (the 3 x 3 grid at N 16384), dt_paper_rate.json (dt 4e-3 against
-    0.1 at 2.5e-5), dt_check.json (dt 0.02 against 0.1 at 2.5e-4), every point with `bands` (per band:
+    0.1 at 2.5e-5), dt_check.json (dt 0.02 against 0.1 at 2.5e-4), paper_N131072.json (issue 25), every point with `bands` (per band:
     seed mean, se by the seed-ensemble rule, systematic, verdict), `k_half`, `A_k` (per shell, k d_m < 1),
     the grain-weighted j >= 3 index (not a verdict), observables, claims. The claims table of
     docs/reproduction.md (one row per claim, its numbers and its verdict rule) is tools/reproduction/tables.py.
@@ -52,7 +52,7 @@ import claims as cl  # noqa: E402
 
 K_MAX = 3.2          # as the decks' [spectrum] k_max
 K_CROP = 1.6         # jackknife inputs kept below this |n| dk (large and meso bands)
-MAX_BLOCKS = 32
+MAX_BLOCKS = 20    # >= the jackknife's 10 groups; keeps docs/reproduction/data under 20 MB
 BANDS = ("box", "large", "meso", "grain")
 A_K_MAX = 1.0        # A(k) reported per shell below this k d_m
 DATA = os.path.join(ROOT, "docs", "reproduction", "data")
@@ -139,7 +139,6 @@ def write_compact(path, run, spec, halves, sk, info, observables, claims_out):
         with h5py.File(sk, "r") as h:
             for name in ("shells/k", "shells/E", "shells/E_se", "anisotropy/A", "anisotropy/A_se"):
                 f.create_dataset(f"structure/{name}", data=h[name][()])
-            f.create_dataset("structure/map/E", data=h["map/E"][()].astype(np.float32), compression="gzip")
             for b in BANDS:
                 for k in ("A", "A_se", "systematic"):
                     f.create_dataset(f"structure/anisotropy/bands/{b}/{k}", data=h[f"anisotropy/bands/{b}/{k}"][()])
@@ -340,8 +339,7 @@ def build(data_dir, json_dir):
     for (deck, phi, rate, N, dt), rows in sorted(points.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2], kv[0][3], kv[0][4])):
         rows.sort(key=lambda r: r["seed"])
         name = "fig1" if deck.startswith("fig1") else "fig2" if deck.startswith("fig2") else deck
-        if name in figs:
-            figs[name].append((deck, rows))
+        figs.setdefault(name, []).append((deck, rows))  # any other deck: <deck>.json (paper_N131072)
     # Fig. 1's two decks (seed 1 and seed 2) are one series: one point per N
     out = {}
     for name, items in figs.items():
