@@ -8,7 +8,8 @@ Two kinds of markers in README.md, docs/reproduction.md, docs/results.md and doc
   <!--table:NAME-->...<!--/table-->      a whole table (NAME below: fig1, fig2, dt, claims)
   <!--v FILE|SELECT|PATH|FMT-->...<!--/v-->   one number: the point of docs/reproduction/FILE.json whose
       fields match SELECT (k=v,k=v; numbers compared as floats), PATH into it (dots), FMT one of
-      pm2 / pm3 (a dict with A/A_se or mean/se, or k_half/k_half_se -> "x ± se"), f2 / f3 / g3 (a number),
+      pm2 / pm3 (a dict with A/A_se or mean/se, or k_half/k_half_se -> "x ± se"), pmg (the same in %g),
+      f2 / f3 / f4 / g2 / g3 (a number),
       v (a verdict string).
 Text between the markers is generated; everything else is prose.
 """
@@ -49,6 +50,10 @@ def pm(d, nd):
 
 
 def fmt(v, f):
+    if f == "pmg":  # a value/se pair in %g (temperatures)
+        d = v
+        x, s = (d["mean"], d["se"]) if "mean" in d else (d["A"], d["A_se"])
+        return f"{x:.3g} ± {s:.2g}"
     if f.startswith("pm"):
         return pm(v, int(f[2:]))
     if f == "v":
