@@ -365,19 +365,15 @@ double anisotropy_half_k(const AnisotropyFit& f, const Band& large, double dk) {
     const int w = std::max(1, int(0.3 * j));
     return shell_range_index(f, j - w, j + w).A;
   };
+  // the last shell at or above half: A(k) stays below half beyond it (noisy box shells below it,
+  // e.g. a negative shell 1, do not move it)
   const double half = 0.5 * A_large;
-  double prev = smoothed(large.first);
-  if (!(prev >= half)) return large.first * dk;  // already below half at the band's first shell
-  for (int j = large.first + 1; j <= J; ++j) {
-    const double cur = smoothed(j);
-    if (!std::isfinite(cur)) continue;
-    if (cur < half) {
-      const double t = (prev - half) / (prev - cur);  // linear in k between shells j - 1 and j
-      return (j - 1 + t) * dk;
-    }
-    prev = cur;
-  }
-  return kNaN;
+  int last = 0;
+  for (int j = large.first; j <= J; ++j)
+    if (smoothed(j) >= half) last = j;
+  if (last == 0 || last == J) return kNaN;  // never at half, or never below it within the map
+  const double a = smoothed(last), b = smoothed(last + 1);
+  return (last + (a - half) / (a - b)) * dk;  // linear in k between shells last and last + 1
 }
 
 KnotSystematic knot_systematic(const LatticeMap& map, double index, const FitOptions& o) {

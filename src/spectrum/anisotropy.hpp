@@ -100,10 +100,11 @@ std::vector<Band> standard_bands(double e0, double e1, double dk, int shells);
 Index band_index(const AnisotropyFit& f, const Band& b);
 
 // The anisotropy length: the wave number k_half at which A(k) falls to half the large-band index,
-// from A(k) smoothed over neighbouring shells (inverse-variance mean over |i - j| <= max(1, 0.3 j)),
-// searched upward from the large band's first shell and interpolated linearly in k between the
-// last shell above half and the first below. NaN when the large-band index is not positive or A(k)
-// never falls to half within the map.
+// from A(k) smoothed over neighbouring shells (inverse-variance mean over |i - j| <= max(1, 0.3 j)):
+// the last shell (from the large band's first on) whose smoothed A is at or above half, and k
+// interpolated linearly between it and the next shell, below half. So A(k) stays below half beyond
+// k_half, and noisy box shells (a negative shell 1) cannot put it at the box scale. NaN when the
+// large-band index is not positive, or no shell is at half, or the last shell of the map still is.
 double anisotropy_half_k(const AnisotropyFit& f, const Band& large, double dk);
 
 // The knot-spacing systematic of the j >= 3 index: refits with h * 0.7 and h * 1.4, and the larger

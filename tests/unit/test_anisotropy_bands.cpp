@@ -23,8 +23,13 @@ constexpr int kGrid = 128;
 constexpr double kL = 125.0;
 const double kDk = 2.0 * sheardem::kPi / kL;
 
-// A planted A(k) per shell (|n| rounded half away, as the estimator's shells).
-double planted_A(int shell, double A_large) { return shell * kDk < 0.5 ? A_large : 0.0; }
+// A planted A(k) per shell (|n| rounded half away, as the estimator's shells); shell 1 may be set
+// apart (a noisy box shell).
+double g_shell1 = NAN;
+double planted_A(int shell, double A_large) {
+  if (shell == 1 && std::isfinite(g_shell1)) return g_shell1;
+  return shell * kDk < 0.5 ? A_large : 0.0;
+}
 
 double E0(double n) { return 1.0 / (1.0 + (n * kDk / 0.3) * (n * kDk / 0.3)); }
 
@@ -114,6 +119,19 @@ TEST(AnisotropyBands, NoiseFreePlantedQuadrupoleIsRecoveredBandByBand) {
   // the grain-weighted j >= 3 index reads the same field as a weak quadrupole
   EXPECT_LT(fit.index_j3.A, 0.1);
   // A(k) falls to half between the last planted shell (9) and the first empty one (10), smoothed
+  const double k_half = sp::anisotropy_half_k(fit, bands[1], kDk);
+  EXPECT_GT(k_half, 0.35);
+  EXPECT_LT(k_half, 0.6);
+}
+
+TEST(AnisotropyBands, ANegativeBoxShellDoesNotMoveTheLength) {
+  // shell 1 at -0.3 (as a noisy box shell can be), the rest as planted: k_half stays at the band's
+  // edge, not at k = dk (the first version returned dk here)
+  g_shell1 = -0.3;
+  const auto fit = sp::fit_anisotropy(sp::half_plane_bins(model_map(0.5), kGrid));
+  g_shell1 = NAN;
+  const auto bands = sp::standard_bands(0.5, 1.5, kDk, fit.shells);
+  EXPECT_NEAR(fit.A[0], -0.3, 0.02);
   const double k_half = sp::anisotropy_half_k(fit, bands[1], kDk);
   EXPECT_GT(k_half, 0.35);
   EXPECT_LT(k_half, 0.6);
