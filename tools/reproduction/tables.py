@@ -15,6 +15,7 @@ Text between the markers is generated; everything else is prose.
 """
 import argparse
 import json
+import numpy as np
 import math
 import os
 import re
@@ -216,9 +217,19 @@ def claim_rows():
                      "**agrees**: no trend resolved" if all(x == "constant within errors" for x in T["verdicts"]) else "**disagrees**: a trend"))
         sk = ", ".join(f"{q['phi0']}/{q['rate']:g}: S {q['structure_factor']['large']['S_mean']:.3f}, A {pm(q['structure_factor']['large'], 2)}"
                        for q in sorted(pts, key=lambda q: (-q["phi0"], q["rate"])))
+        spread = []
+        for rate in sorted({q["rate"] for q in pts}):
+            S = [q["structure_factor"]["large"]["S_mean"] for q in pts if q["rate"] == rate]
+            if len(S) > 1:
+                spread.append(f"{rate:g}: {100 * (max(S) - min(S)) / np.mean(S):.0f} %")
+        resolved = [f"{q['phi0']}/{q['rate']:g}" for q in pts
+                    if abs(q["structure_factor"]["large"]["mean"]) >= 3 * q["structure_factor"]["large"]["se"]]
         rows.append(("Sec. II: the static structure factor S(k) is insensitive to phi0 and more isotropic at small rates",
                      f"S(k) of the snapshot positions (`sheardem spectrum --field density`), mean over k d_m < 0.5 and its large-band "
-                     f"cos 4 theta A, phi0/rate: {sk} (`fig2.json` structure_factor)", "see the numbers (below)"))
+                     f"cos 4 theta A, phi0/rate: {sk} (`fig2.json` structure_factor); spread of S over phi0 at each rate: "
+                     f"{', '.join(spread) or 'n/a'}",
+                     f"S(k d_m < 0.5) changes across phi0 by {', '.join(spread) or 'n/a'} (rule: 'insensitive' if < 20 %); a cos 4 theta "
+                     f"anisotropy of S resolved (3 se) at: {', '.join(resolved) or 'no point'}"))
         e = p["exponent"]
         rows.append(("Sec. II: E(k) decays as a power law on mesoscopic scales, faster along the axes than the diagonals",
                      f"phi0 0.84, 2.5e-5, fit over k d_m {e['band']}: alpha = {_e(e['shells'])} (shells), {_e(e['axes'])} (axes), "
@@ -227,16 +238,23 @@ def claim_rows():
                      e["axes_minus_diagonals"]["mean"] > 3 * e["axes_minus_diagonals"]["se"] else "see the numbers"))
         tl = ", ".join(f"{q['phi0']}/{q['rate']:g}: {_e(q['tilt']['large'], 3)} / {_e(q['tilt']['meso'], 3)}"
                        for q in sorted(pts, key=lambda q: (-q["phi0"], q["rate"])))
+        tilted = [f"{q['phi0']}/{q['rate']:g} ({b})" for q in sorted(pts, key=lambda q: (-q["phi0"], q["rate"]))
+                  for b in ("large", "meso") if q["tilt"][b] and abs(q["tilt"][b]["mean"]) >= 3 * q["tilt"][b]["se"]]
         rows.append(("Sec. II: E(k) is not stretched along the shear direction",
                      f"sin 2 theta amplitude t = <E sin 2t>/<E>, large / meso band, phi0/rate: {tl} (`fig2.json` tilt)",
-                     "see the numbers (below)"))
+                     ("**agrees**: no tilt resolved (3 se) in the large or meso band" if not tilted else
+                      f"**partly**: a tilt resolved (3 se) at {', '.join(tilted)}; elsewhere none")))
     f32 = _pt("fig1", N=32768)
     if f32:
         pr = f32["profile"]
         rows.append(("App. A, Fig. 5: u_x(y) stays linear (gammadot y)",
                      f"N 32768, 2.5e-5, 101 snapshots: binned slope / gammadot = {_e(pr['slope_over_rate'], 3)}, smallest R^2 = "
                      f"{pr['r2_min']:.2f}; at N 16384 (phi0 0.84): {_e(p['profile']['slope_over_rate'], 3) if p else 'n/a'}, "
-                     f"smallest R^2 {p['profile']['r2_min']:.2f}" if p else "", "see the numbers (below)"))
+                     f"smallest R^2 {p['profile']['r2_min']:.2f}" if p else "",
+                     "**agrees**" if pr["slope_over_rate"] and abs(pr["slope_over_rate"]["mean"] - 1) < 3 * pr["slope_over_rate"]["se"]
+                     and pr["r2_min"] >= 0.9 else
+                     "**disagrees** at the paper's rate: single snapshots are not linear (plateaus and steep layers that move: "
+                     "`fig5_N32768.png`); at 10x the rate they are (docs/results.md, Fig. 5 quick)"))
     th = load("theory_paper_rate")
     q3 = load("fig3_quick")
     if th:
