@@ -273,7 +273,7 @@ def claim_rows():
                      "(`theory_paper_rate.json`, `fig3_paper_rate.png`)",
                      "**not testable at N 16384 where the paper's E_1 is valid; where it is valid (10x rate) it has the MD's sign "
                      "and 0.7 of its size; beyond k* no construction gives the MD's quadrupole**"))
-        E = th["paper_E_at_k_below_0.5"]
+        E = th["paper_E_at_k_below_half"]
         rows.append(("Sec. III, Fig. 3 (c, d): E_2 ~ 1, E_3 = E_4 ~ 1/2",
                      f"paper construction at phi0 0.84, 2.5e-5, k d_m < 0.5: E_2 = {E['E2']['mean']:.4f} ({E['E2']['min']:.4f}-{E['E2']['max']:.4f}), "
                      f"E_3 = {E['E3']['mean']:.4f}, E_4 = {E['E4']['mean']:.4f} ({E['E3']['min']:.3f}-{E['E3']['max']:.3f})",
@@ -419,7 +419,11 @@ def main():
             print("DISAGREES:", p)
         print(f"{count} generated numbers and tables in {len(DOCS)} docs: {len(problems)} disagree with the JSON")
         sys.exit(1 if problems else 0)
-    print(f"rewrote {count} generated numbers and tables ({len(problems)} were stale)")
+    broken = [p for p in problems if "differs from the JSON" not in p and "the doc says" not in p]
+    for p in broken:
+        print("CANNOT GENERATE:", p)
+    print(f"rewrote {count} generated numbers and tables ({len(problems) - len(broken)} were stale, {len(broken)} broken)")
+    sys.exit(1 if broken else 0)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ def main():
         kx, ky = f["spectra/kx"][()], f["spectra/ky"][()]
         K = np.hypot(*np.meshgrid(kx, ky, indexing="ij"))
         m = (K > 0) & (K < 0.5)
-        out["paper_E_at_k_below_0.5"] = {n: {"mean": float(f[f"spectra/{n}"][()][m].mean()),
+        out["paper_E_at_k_below_half"] = {n: {"mean": float(f[f"spectra/{n}"][()][m].mean()),
                                                "min": float(f[f"spectra/{n}"][()][m].min()),
                                                "max": float(f[f"spectra/{n}"][()][m].max())}
                                           for n in ("E1", "E2", "E3", "E4")}
@@ -66,7 +66,7 @@ def main():
     json.dump(out, open(a.out, "w"), indent=1, default=float)
     print(f"wrote {a.out}: theta0 {out['theta0']:.3g}, MD T {out.get('md_T', {}).get('mean', float('nan')):.3g} "
           f"(ratio {out.get('md_T_over_theta0', float('nan')):.3g}); k* {out['k_exceptional']:.4f}; "
-          f"E2 {out['paper_E_at_k_below_0.5']['E2']['mean']:.4f}, E3 {out['paper_E_at_k_below_0.5']['E3']['mean']:.4f}")
+          f"E2 {out['paper_E_at_k_below_half']['E2']['mean']:.4f}, E3 {out['paper_E_at_k_below_half']['E3']['mean']:.4f}")
 
 
 if __name__ == "__main__":
