@@ -372,7 +372,37 @@ def table_claims():
     return "\n".join(out)
 
 
-TABLES = {"fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims}
+def table_pulls():
+    """Are the within-run errors honest? Two seeds of one point differ by z = (A_1 - A_2) / sqrt(se_1^2 + se_2^2);
+    honest errors give z ~ N(0, 1). (dt_paper_rate's dt 0.1 point is Fig. 1's N 2048 point: counted once.)"""
+    rows = ["| figure | phi0 | rate | N | dt | z (large band, seed 1 - seed 2) |", "|---|---|---|---|---|---|"]
+    zs, seen = [], set()
+    for name in ("fig1", "fig2", "dt_paper_rate", "dt_check"):
+        d = load(name)
+        for p in (d or {"points": []})["points"]:
+            ps = p["bands"]["large"]["per_seed"]
+            key = (p["phi0"], p["rate"], p["N"], p["dt"])
+            if len(ps) != 2 or key in seen:
+                continue
+            seen.add(key)
+            (a, sa), (b, sb) = ps
+            z = (a - b) / math.hypot(sa, sb)
+            zs.append((p["phi0"], z))
+            rows.append(f"| {name} | {p['phi0']} | {p['rate']:g} | {p['N']} | {p['dt']:g} | {z:+.2f} |")
+    if zs:
+        rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v)) if v else float("nan")  # noqa: E731
+        dense = [z for phi, z in zs if phi >= 0.8]
+        loose = [z for phi, z in zs if phi < 0.8]
+        rows.append("")
+        rows.append(f"RMS z over {len(zs)} independent pairs: {rms([z for _, z in zs]):.2f}; at phi0 >= 0.80 "
+                    f"{rms(dense):.2f} ({len(dense)} pairs), at 0.70 {rms(loose):.2f} ({len(loose)} pairs). Honest errors give 1: "
+                    "the within-run errors hold at phi0 >= 0.80 and are too small at 0.70 (longer correlations than the "
+                    "blocks); the point's quoted se is the larger of the seed scatter and the runs' own errors, so it "
+                    "carries this.")
+    return "\n".join(rows)
+
+
+TABLES = {"fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls}
 
 TABLE_RE = re.compile(r"(<!--table:(\w+)-->\n)(.*?)(\n<!--/table-->)", re.S)
 VALUE_RE = re.compile(r"(<!--v ([^>]*?)-->)(.*?)(<!--/v-->)", re.S)
