@@ -97,6 +97,11 @@ def value(spec):
     return fmt(v, f)
 
 
+def kh(p):
+    """k_half only where it means something: the large band resolved (present)."""
+    return pm(p["k_half"], 2) if p["bands"]["large"]["verdict"] == "present" else "n/a (large band not resolved)"
+
+
 def verdict_cell(b):
     return f"{pm(b, 3)} ({b['verdict']})"
 
@@ -110,7 +115,7 @@ def table_fig2():
     for p in sorted(d["points"], key=lambda p: (-p["phi0"], p["rate"])):
         b = p["bands"]
         rows.append(f"| {p['phi0']} | {p['rate']:g} | {len(p['seeds'])} | {verdict_cell(b['large'])} | {pm(b['meso'], 3)} | "
-                    f"{pm(b['grain'], 3)} | {pm(b['box'], 2)} | {pm(p['k_half'], 2)} | {pm(p['grain_weighted_index_j3'], 3)} |")
+                    f"{pm(b['grain'], 3)} | {pm(b['box'], 2)} | {kh(p)} | {pm(p['grain_weighted_index_j3'], 3)} |")
     return "\n".join(rows)
 
 
@@ -123,7 +128,7 @@ def table_fig1():
     for p in sorted(d["points"], key=lambda p: p["N"]):
         b = p["bands"]
         rows.append(f"| {p['N']} | {p['L']:.1f} | {len(p['seeds'])} | {pm(b['box'], 2)} | {verdict_cell(b['large'])} | "
-                    f"{pm(b['meso'], 3)} | {pm(b['grain'], 3)} | {pm(p['k_half'], 2)} | {pm(p['grain_weighted_index_j3'], 3)} |")
+                    f"{pm(b['meso'], 3)} | {pm(b['grain'], 3)} | {kh(p)} | {pm(p['grain_weighted_index_j3'], 3)} |")
     return "\n".join(rows)
 
 
@@ -169,7 +174,7 @@ def claim_rows():
     if f1:
         box = ", ".join(f"{pm(p['bands']['box'], 2)} ({p['N']})" for p in f1)
         large = ", ".join(f"{pm(p['bands']['large'], 2)} ({p['N']})" for p in f1)
-        kh = ", ".join(f"{pm(p['k_half'], 2)} ({p['N']})" for p in f1)
+        khs = ", ".join(f"{kh(p)} ({p['N']})" for p in f1)
         grows = all(f1[i + 1]["bands"]["box"]["A"] >= f1[i]["bands"]["box"]["A"] - 2 * math.hypot(
             f1[i + 1]["bands"]["box"]["A_se"], f1[i]["bands"]["box"]["A_se"]) for i in range(len(f1) - 1))
         small_present = [p["N"] for p in f1 if p["N"] <= 2048 and p["bands"]["large"]["verdict"] == "present"]
@@ -179,7 +184,7 @@ def claim_rows():
                        else "the small boxes show no resolved large-scale quadrupole"))
         rows.append(("Fig. 1: at phi0 = 0.84, 2.5e-5, small systems (N = 512, 2048) show no preferred direction of du; "
                      "large ones (8192, 32768) align along x or y",
-                     f"box band (A at k = dk, 2 dk) by N: {box}; large band (k d_m < 0.5): {large}; k_half d_m: {kh} "
+                     f"box band (A at k = dk, 2 dk) by N: {box}; large band (k d_m < 0.5): {large}; k_half d_m: {khs} "
                      "(`fig1.json` bands.box, bands.large, k_half; `fig1_A_of_k.png`; arrows `fig1_arrows.png`)", v))
     # 2. Fig. 2 pattern
     pts = (load("fig2") or {"points": []})["points"]
