@@ -287,6 +287,12 @@ def claim_rows():
                      f"the pair is complex only up to k d_m = {th['lambda34_complex_pair_up_to_k']:.3f} (k* = {th['k_exceptional']:.4f}); "
                      f"real and split from {th['lambda34_real_from_k']:.3f} on (option B, mu_c from the run)",
                      "**disagrees** beyond k* (overdamped: option B's large eta_0; docs/theory.md)"))
+        if "mode1_slowest" in th:
+            rows.append(("App. C2, Fig. 6: mode 1 is the slowest, tau_1 ~ k^-2",
+                         f"option B with mu_c from the run: mode 1 slowest at every k of the line: {th['mode1_slowest']}; "
+                         f"tau_l at k = dk: " + ", ".join(f"{t:.3g}" for t in th["tau_at_dk"]) + " t_m (l = 1..4)",
+                         "**agrees** (with option B's contact viscosity, a closure the paper does not print)"
+                         if th["mode1_slowest"] else "**disagrees**"))
         rows.append(("Sec. III: the homogeneous temperature theta0 of the theory is the MD's T",
                      f"theta0 = {th['theta0']:.3g} (eps^2 eta / chi) against the MD's T = {th['md_T']['mean']:.3g} ± {th['md_T']['se']:.1g}: "
                      f"{th['md_T_over_theta0']:.0f}x apart", f"**disagrees**: the MD is {th['md_T_over_theta0']:.0f}x hotter than the theory's homogeneous state"))

@@ -31,6 +31,9 @@ def main():
         c = f["coefficients"].attrs
         v = f["validity"].attrs
         out["theta0"] = float(c["theta0"])
+        out["mode1_slowest"] = bool(int(c["mode1_slowest"]))
+        tau = f["relaxation/tau"][()]
+        out["tau_at_dk"] = [float(x) for x in tau[0]]
         out["eps"] = float(c["eps"])
         out["k_exceptional"] = float(v["k_exceptional"])
         out["max_eps_a"] = float(v["max_eps_a"])
