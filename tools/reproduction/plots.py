@@ -49,21 +49,33 @@ def curve(ax, p, label, color):
         ax.axvline(kh, color=color, ls=":", lw=1)
 
 
-def fig1(pts, out):
-    if not pts:
+def one_axis(curves, title, out):
+    """curves: (point, label, colour) on one A(k d_m) axis, written to out."""
+    if not curves:
         return
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     shade(ax)
-    for p, c in zip(sorted(pts, key=lambda p: p["N"]), plt.cm.viridis(np.linspace(0, 0.9, len(pts)))):
+    for p, label, c in curves:
         b = p["bands"]["large"]
-        curve(ax, p, f"N = {p['N']} ({len(p['seeds'])} seed{'s' * (len(p['seeds']) > 1)}): large {b['A']:+.2f} ± {b['A_se']:.2f}", c)
+        curve(ax, p, f"{label}: large {b['A']:+.2f} ± {b['A_se']:.2f}", c)
     ax.set_ylim(-0.3, 1.8)
-    ax.set_title(r"Fig. 1 series by scale: $\phi_0 = 0.84$, $\dot\gamma t_m = 2.5\times10^{-5}$; dotted: $k_{1/2}$", fontsize=9)
+    ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
+    save(fig, out)
+
+
+def save(fig, out):
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     plt.close(fig)
     print(f"wrote {out}")
+
+
+def fig1(pts, out):
+    pts = sorted(pts, key=lambda p: p["N"])
+    one_axis([(p, f"N = {p['N']} ({len(p['seeds'])} seed{'s' * (len(p['seeds']) > 1)})", c)
+              for p, c in zip(pts, plt.cm.viridis(np.linspace(0, 0.9, max(1, len(pts)))))],
+             r"Fig. 1 series by scale: $\phi_0 = 0.84$, $\dot\gamma t_m = 2.5\times10^{-5}$; dotted: $k_{1/2}$", out)
 
 
 def fig2(pts, out):
@@ -82,27 +94,14 @@ def fig2(pts, out):
         ax.legend(fontsize=6.5, loc="upper right")
         ax.set_ylim(-0.4, 1.6)
     fig.suptitle("Fig. 2 grid by scale: per-shell A_j with se (seed means); dotted: k_half", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out, dpi=130)
-    plt.close(fig)
-    print(f"wrote {out}")
+    save(fig, out)
 
 
 def fig_dt(pts, out):
-    if not pts:
-        return
-    fig, ax = plt.subplots(figsize=(6.5, 4.2))
-    shade(ax)
-    for p, c in zip(sorted(pts, key=lambda p: (p["rate"], p["dt"])), ("tab:blue", "tab:red", "tab:green", "tab:purple")):
-        b = p["bands"]["large"]
-        curve(ax, p, rf"$\dot\gamma$ {p['rate']:g}, dt {p['dt']:g}: large {b['A']:+.2f} ± {b['A_se']:.2f}", c)
-    ax.set_ylim(-0.3, 1.8)
-    ax.set_title(r"time step: $\phi_0 = 0.84$, N = 2048", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
-    fig.tight_layout()
-    fig.savefig(out, dpi=130)
-    plt.close(fig)
-    print(f"wrote {out}")
+    pts = sorted(pts, key=lambda p: (p["rate"], p["dt"]))
+    one_axis([(p, rf"$\dot\gamma$ {p['rate']:g}, dt {p['dt']:g}", c)
+              for p, c in zip(pts, ("tab:blue", "tab:red", "tab:green", "tab:purple"))],
+             r"time step: $\phi_0 = 0.84$, N = 2048", out)
 
 
 def main():
