@@ -413,7 +413,24 @@ def table_pulls():
     return "\n".join(rows)
 
 
-TABLES = {"fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls}
+def table_paper():
+    """The paper's own size (issue 25) beside the N 16384 point of the grid."""
+    big = load("paper_N131072")
+    if big is None:
+        return "(paper_N131072.json missing: the run has not been reduced)"
+    rows = ["| N | L d_m | large (verdict) | meso | grain | box | k_half d_m | A_j of the shells below k* = 0.056 | T | p / k_n | sigma_xy / k_n | Z |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for p in [q for q in (load("fig2") or {"points": []})["points"] if _eq(q["phi0"], 0.84) and _eq(q["rate"], 2.5e-5)] + big["points"]:
+        b, o, ak = p["bands"], p["observables"], p["A_k"]
+        below = ", ".join(f"{a:+.2f} ± {s:.2f} (k {k:.3f})" for k, a, s in zip(ak["k"], ak["A"], ak["A_se"]) if k < 0.0563) or "none"
+        rows.append(f"| {p['N']} | {p['L']:.1f} | {verdict_cell(b['large'])} | {pm(b['meso'], 3)} | {pm(b['grain'], 3)} | "
+                    f"{pm(b['box'], 2)} | {kh(p)} | {below} | {o['T']['mean']:.3g} ± {o['T']['se']:.1g} | "
+                    f"{o['p']['mean']:.4g} ± {o['p']['se']:.1g} | {o['sxy']['mean']:.4g} ± {o['sxy']['se']:.1g} | "
+                    f"{o['Z']['mean']:.3f} ± {o['Z']['se']:.3f} |")
+    return "\n".join(rows)
+
+
+TABLES = {"paper": table_paper, "fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls}
 
 TABLE_RE = re.compile(r"(<!--table:(\w+)-->\n)(.*?)(\n<!--/table-->)", re.S)
 VALUE_RE = re.compile(r"(<!--v ([^>]*?)-->)(.*?)(<!--/v-->)", re.S)
