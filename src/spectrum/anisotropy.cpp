@@ -394,9 +394,8 @@ Index equal_radius_index(const LatticeMap& map, int first_shell) {
   std::map<int, std::vector<const LatticeBin*>> groups;
   for (const auto& b : map.bins)
     if (b.shell >= first_shell) groups[b.n2].push_back(&b);
-  Design d;
-  d.n_angular = 1;
-  int g = 0;
+  std::vector<std::vector<std::array<double, 2>>> g;  // per group: (cos 4t, ln E) of its bins
+  std::size_t n = 0;
   for (const auto& [n2, members] : groups) {
     double cmin = 2, cmax = -2;
     for (const auto* b : members) {
@@ -405,22 +404,68 @@ Index equal_radius_index(const LatticeMap& map, int first_shell) {
       cmax = std::max(cmax, c);
     }
     if (cmax - cmin < 1e-9) continue;
+    g.emplace_back();
     for (const auto* b : members) {
       check_bin(*b);
-      d.rcol.push_back({g, 0, 0, 0});
-      d.rval.push_back({1.0, 0, 0, 0});
-      d.nr.push_back(1);
-      d.acol.push_back(0);
-      d.c.push_back(cos4(b->nx, b->ny));
-      d.y.push_back(std::log(b->E));
+      g.back().push_back({cos4(b->nx, b->ny), std::log(b->E)});
     }
-    ++g;
+    n += members.size();
   }
-  d.n_radial = g;
-  if (g == 0 || int(d.bins()) <= d.params()) return {kNaN, kNaN};
-  const Solution s = gauss_newton(d, 200);
-  const double s2 = s.rss / s.dof;
-  return {s.p(g), std::sqrt(std::max(0.0, s2 * s.n_inv(g, g)))};
+  // ln E_i = alpha_group + ln(1 + A c_i), the intercepts profiled out: for a given A each alpha is
+  // its group's mean of ln E_i - ln(1 + A c_i), so the residuals are those centred per group and
+  // Gauss-Newton runs in A alone, with the centred Jacobian. This is the joint least-squares fit
+  // (same A; its se the Schur complement of the intercepts, s^2 / sum j^2, dof n - groups - 1), in
+  // O(bins) per iteration instead of a dense solve over thousands of groups (grid 362: minutes).
+  const int G = int(g.size());
+  if (G == 0 || n <= std::size_t(G) + 1) return {kNaN, kNaN};
+  auto residuals = [&](double A, double& rss, double& jj, double& ej) {
+    rss = jj = ej = 0;
+    for (const auto& grp : g) {
+      double rm = 0, jm = 0;
+      for (const auto& [c, y] : grp) {
+        rm += y - std::log1p(A * c);
+        jm += c / (1.0 + A * c);
+      }
+      rm /= double(grp.size());
+      jm /= double(grp.size());
+      for (const auto& [c, y] : grp) {
+        const double e = y - std::log1p(A * c) - rm, j = c / (1.0 + A * c) - jm;
+        rss += e * e;
+        jj += j * j;
+        ej += e * j;
+      }
+    }
+  };
+  auto feasible_A = [&](double A) {
+    for (const auto& grp : g)
+      for (const auto& [c, y] : grp)
+        if (!(1.0 + A * c > kMinFactor)) return false;
+    return true;
+  };
+  double A = 0, rss = 0, jj = 0, ej = 0;
+  residuals(A, rss, jj, ej);
+  for (int it = 0; it < 200 && jj > 0; ++it) {
+    const double step = ej / jj;  // e(A + d) ~ e - j d: least squares in d
+    double t = 1.0, r2 = 0, jj2 = 0, ej2 = 0;
+    bool taken = false;
+    for (int h = 0; h < 50; ++h, t *= 0.5) {
+      if (!feasible_A(A + t * step)) continue;
+      residuals(A + t * step, r2, jj2, ej2);
+      if (r2 <= rss) {
+        taken = true;
+        break;
+      }
+    }
+    if (!taken) break;
+    const bool done = std::fabs(t * step) < 1e-13 || rss - r2 <= 1e-15 * std::max(rss, 1e-300);
+    A += t * step;
+    rss = r2;
+    jj = jj2;
+    ej = ej2;
+    if (done) break;
+  }
+  const double s2 = rss / double(n - std::size_t(G) - 1);
+  return {A, jj > 0 ? std::sqrt(std::max(0.0, s2 / jj)) : kNaN};
 }
 
 }  // namespace sheardem::spectrum

@@ -3,7 +3,9 @@
 // pulls and the calibration of its standard errors).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <string>
@@ -134,6 +136,18 @@ TEST(Anisotropy, EqualRadiusCrossCheck) {
       SCOPED_TRACE(s.name);
       EXPECT_NEAR(x.A, A0, 1e-9);  // exact: equal |n| removes the radial part whatever it is
     }
+}
+
+TEST(Anisotropy, EqualRadiusCrossCheckAtThePapersGridIsFast) {
+  // grid 362 (N = 131072, k_max 3.2): ~4000 groups of equal |n|^2. The joint fit with a dense solve
+  // over the group intercepts took minutes per spectrum summary (issue 25); profiled, it is O(bins).
+  const auto m = sp::half_plane_bins(planted_map(362, shapes()[1].E0, 0.2), 362);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto x = sp::equal_radius_index(m, 5);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NEAR(x.A, 0.2, 1e-9);
+  EXPECT_LT(s, 5.0);
+  std::printf("grid 362 cross-check: %.3f s\n", s);
 }
 
 TEST(Anisotropy, BadMapsAreRefusedWithTheBin) {
