@@ -270,14 +270,22 @@ def claim_rows():
             if qa.get("R") is not None:
                 quick = (f"; where it is valid (10x rate, quick deck N 4096, {qa['n_valid_shells']} shells): R = A_MD / A_E1 = "
                          f"{qa['R']:.2f} ± {qa['R_se_md']:.2f} (`fig3_quick.json`)")
+        q131 = load("fig3_N131072")
+        b3 = None
+        if q131:
+            b3 = {(a["construction"], a["closure"]): a for a in q131["agreement"]}.get(("paper E1", "jenkins_richman"))
+        big3 = (f"; at the paper's size (N 131072, 2.5e-5) on the {b3['n_valid_shells']} shells below k*: R = A_MD / A_E1 = "
+                f"{b3['R']:.2f} ± {b3['R_se_md']:.2f}, theory band {b3['R_band'][0]:.2f}-{b3['R_band'][1]:.2f} (`fig3_N131072.json`)"
+                if b3 and b3.get("R") is not None else "")
         rows.append(("Sec. III, Fig. 3: the first mode's E_1 explains the MD quadrupole",
                      f"phi0 0.84, 2.5e-5, N 16384 against the theory of that run: the paper's E_1 is valid only below k* = "
                      f"{th['k_exceptional']:.4f}, where the box has no full shell{quick}; exact E_1: R = {ex.get('R', float('nan')):.2f} ± "
                      f"{ex.get('R_se_md', float('nan')):.2f} (JR), {exg.get('R', float('nan')):.2f} ± {exg.get('R_se_md', float('nan')):.2f} (GD); "
                      f"fluctuation spectrum: |A_th| < 0.03 on every shell, D = A_MD - A_th = {fl.get('D', float('nan')):.3f} ± {fl.get('D_se_md', float('nan')):.3f} "
-                     "(`theory_paper_rate.json`, `fig3_paper_rate.png`)",
-                     "**not testable at N 16384 where the paper's E_1 is valid; where it is valid (10x rate) it has the MD's sign "
-                     "and 0.7 of its size; beyond k* no construction gives the MD's quadrupole**"))
+                     "(`theory_paper_rate.json`, `fig3_paper_rate.png`)" + big3,
+                     "**partly**: where the paper's E_1 is valid it has the MD's sign; at the paper's rate and size the MD's "
+                     "quadrupole is " + (f"{b3['R']:.1f}" if b3 else "?") + " times it, at 10x the rate 0.7 times; beyond k* no "
+                     "construction gives the MD's quadrupole"))
         E = th["paper_E_at_k_below_half"]
         rows.append(("Sec. III, Fig. 3 (c, d): E_2 ~ 1, E_3 = E_4 ~ 1/2",
                      f"paper construction at phi0 0.84, 2.5e-5, k d_m < 0.5: E_2 = {E['E2']['mean']:.4f} ({E['E2']['min']:.4f}-{E['E2']['max']:.4f}), "
