@@ -281,7 +281,7 @@ def claim_rows():
                      f"phi0 0.84, 2.5e-5, N 16384 against the theory of that run: the paper's E_1 is valid only below k* = "
                      f"{th['k_exceptional']:.4f}, where the box has no full shell{quick}; exact E_1: R = {ex.get('R', float('nan')):.2f} ± "
                      f"{ex.get('R_se_md', float('nan')):.2f} (JR), {exg.get('R', float('nan')):.2f} ± {exg.get('R_se_md', float('nan')):.2f} (GD); "
-                     f"fluctuation spectrum: |A_th| < 0.03 on every shell, D = A_MD - A_th = {fl.get('D', float('nan')):.3f} ± {fl.get('D_se_md', float('nan')):.3f} "
+                     f"fluctuation spectrum: abs(A_th) < 0.03 on every shell, D = A_MD - A_th = {fl.get('D', float('nan')):.3f} ± {fl.get('D_se_md', float('nan')):.3f} "
                      "(`theory_paper_rate.json`, `fig3_paper_rate.png`)" + big3,
                      "**partly**: where the paper's E_1 is valid it has the MD's sign; at the paper's rate and size the MD's "
                      "quadrupole is " + (f"{b3['R']:.1f}" if b3 else "?") + " times it, at 10x the rate 0.7 times; beyond k* no "
