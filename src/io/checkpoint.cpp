@@ -9,6 +9,7 @@
 
 #include "deck/resolved_attr.hpp"
 #include "io/atomic_write.hpp"
+#include "io/file_check.hpp"
 #include "io/format_check.hpp"
 #include "io/hdf5_file.hpp"
 
@@ -149,7 +150,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   try {
     return read_checkpoint_file(prev);
   } catch (const std::exception& e) {
-    throw std::runtime_error(
+    throw FileError(
         fmt::format("no usable checkpoint: {}\n  and the previous one: {}", main_error, e.what()));
   }
 }

@@ -4,6 +4,8 @@
 // longest function is ~25 lines.
 #include "io/hdf5_file.hpp"
 
+#include "io/file_check.hpp"
+
 #include <fmt/format.h>
 #include <sys/stat.h>
 
@@ -99,7 +101,7 @@ std::string shape_text(const std::vector<hsize_t>& dims) {
 
 void hdf5_fail(const std::string& file, const std::string& object, const std::string& what) {
   const std::string detail = hdf5_detail();
-  throw std::runtime_error(fmt::format("{}: {}: {}{}", file, object.empty() ? "/" : object, what,
+  throw FileError(fmt::format("{}: {}: {}{}", file, object.empty() ? "/" : object, what,
                                        detail.empty() ? "" : " (HDF5: " + detail + ")"));
 }
 

@@ -1,6 +1,6 @@
 // A small RAII layer over the HDF5 C API: one class per open file, with the few operations the
 // output files need (1D/2D datasets of double, int64, int32, uint64; scalar and string
-// attributes). Every failure is a std::runtime_error "<file>: <object>: <problem> (HDF5: ...)",
+// attributes). Every failure is an io::FileError (file_check.hpp) "<file>: <object>: <problem> (HDF5: ...)",
 // and HDF5's own error-stack printing is switched off while a QuietHdf5 lives, so the user sees
 // one clear message instead of a page of HDF5 internals.
 #pragma once
@@ -14,7 +14,7 @@
 
 namespace sheardem::io {
 
-// Throws std::runtime_error("<file>: <object>: <what>"), with the innermost HDF5 error message
+// Throws FileError("<file>: <object>: <what>"), with the innermost HDF5 error message
 // appended when HDF5 recorded one.
 [[noreturn]] void hdf5_fail(const std::string& file, const std::string& object,
                             const std::string& what);
