@@ -6,12 +6,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "io/file_check.hpp"
 #include "io/hdf5_file.hpp"
 #include "spectrum/anisotropy.hpp"
 
@@ -27,20 +29,20 @@ struct AnisotropyArgs {
 
 // Lattice indices n = k / dk of an axis (dk its smallest positive spacing); throws when the axis
 // is not on a lattice that holds 0.
-std::vector<int> lattice_of(const std::vector<double>& k, const std::string& name) {
-  if (k.size() < 2) throw std::invalid_argument(name + ": fewer than 2 values");
+std::vector<int> lattice_of(const std::vector<double>& k, const std::string& file, const std::string& name) {
+  if (k.size() < 2) throw io::FileError(file + ": " + name + ": fewer than 2 values");
   double dk = 0;
   for (std::size_t i = 1; i < k.size(); ++i) {
     const double d = std::fabs(k[i] - k[i - 1]);
     if (d > 0 && (dk == 0 || d < dk)) dk = d;
   }
-  if (!(dk > 0)) throw std::invalid_argument(name + ": no spacing");
+  if (!(dk > 0)) throw io::FileError(file + ": " + name + ": no spacing");
   std::vector<int> n(k.size());
   for (std::size_t i = 0; i < k.size(); ++i) {
     const double x = k[i] / dk;
     n[i] = int(std::lround(x));
     if (std::fabs(x - n[i]) > 1e-6)
-      throw std::invalid_argument(fmt::format("{}: value {} is not a multiple of the spacing {}", name, k[i], dk));
+      throw io::FileError(fmt::format("{}: {}: value {} is not a multiple of the spacing {}", file, name, k[i], dk));
   }
   return n;
 }
@@ -52,7 +54,7 @@ int run_anisotropy(const AnisotropyArgs& a) {
   const auto kx = f.read_1d<double>(a.kx), ky = f.read_1d<double>(a.ky);
   const auto shape = f.shape(a.map);
   if (shape.size() != 2 || shape[0] != kx.size() || shape[1] != ky.size())
-    throw std::invalid_argument(fmt::format("{}: {} must be a {} x {} map (the lengths of {} and {})", a.file, a.map,
+    throw io::FileError(fmt::format("{}: {} must be a {} x {} map (the lengths of {} and {})", a.file, a.map,
                                             kx.size(), ky.size(), a.kx, a.ky));
   // a float32 map (docs/reproduction/data) is read as such and widened; any other type must be float64
   std::vector<double> E;
@@ -62,13 +64,17 @@ int run_anisotropy(const AnisotropyArgs& a) {
   } else {
     E = f.read_2d<double>(a.map, kx.size(), ky.size());
   }
+  const io::FileCheck check(a.file);
+  check.finite(a.kx, kx);
+  check.finite(a.ky, ky);
+  check.in_range(a.map, E, 0, std::numeric_limits<double>::max());  // a power spectrum: finite, >= 0
   // the spectrum stage's mean Lees-Edwards shift of each row's k_y, when the file has it (as the stage fits)
   std::vector<double> shift;
   if (a.map == "/map/E" && f.exists("/grid/ky_shift_mean")) {
     shift = f.read_1d<double>("/grid/ky_shift_mean");
     if (shift.size() != kx.size()) shift.clear();
   }
-  const auto map = spectrum::half_plane_bins(E, lattice_of(kx, a.kx), lattice_of(ky, a.ky), shift);
+  const auto map = spectrum::half_plane_bins(E, lattice_of(kx, a.file, a.kx), lattice_of(ky, a.file, a.ky), shift);
   spectrum::FitOptions o;
   o.knot_spacing = a.knot_spacing;
   const auto fit = spectrum::fit_anisotropy(map, o);

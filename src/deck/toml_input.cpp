@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -39,6 +40,21 @@ toml::table parse_or_throw(std::string_view text, const std::string& source, std
 }  // namespace
 
 std::string read_deck_file(const std::string& path) {
+  // A directory opens and reads as an empty deck, a FIFO blocks the open: only a regular file is
+  // a deck (checked before opening), and a deck is text of at most kMaxDeckBytes.
+  constexpr std::uintmax_t kMaxDeckBytes = 16u << 20;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw DeckError(fmt::format("{}: cannot open the deck file (no such file)", path), "");
+  if (!std::filesystem::is_regular_file(status))
+    throw DeckError(fmt::format("{}: is {}, not a deck file (a regular TOML file)", path,
+                                std::filesystem::is_directory(status) ? "a directory"
+                                : std::filesystem::is_fifo(status)    ? "a FIFO"
+                                                                      : "a special file"),
+                    "");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxDeckBytes)
+    throw DeckError(fmt::format("{}: {} bytes: not a deck (allowed: at most {} bytes)", path, size, kMaxDeckBytes), "");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DeckError(fmt::format("{}: cannot open the deck file", path), "");
   std::ostringstream text;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "io/atomic_write.hpp"
 #include "io/file_check.hpp"
 #include "io/format_check.hpp"
+#include "io/frame_check.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace sheardem::io {
@@ -55,6 +57,48 @@ void validate(const Checkpoint& c) {
   check_length(c.spring_y, "spring_y", m, "contact_i");
   for (const auto& [name, v] : c.scalars) check_name(name, "scalar");
   for (const auto& [name, v] : c.spectrum) check_name(name, "spectrum state");
+}
+
+// The contents of a checkpoint read from `path` (the lengths were checked by the reads).
+void check_contents(const std::string& path, const Checkpoint& c) {
+  const FileCheck k(path);
+  check_frame(k, c, particle_dataset);
+  k.finite(particle_dataset("fx"), c.fx);
+  k.finite(particle_dataset("fy"), c.fy);
+  k.finite(particle_dataset("torque"), c.torque);
+  for (const auto& [name, v] : c.particle_accumulators) k.finite("/accumulators/" + name, v);
+  if (c.rng_state.size() != 4)
+    k.fail("/rng_state", fmt::format("{} words (allowed: 4, the xoshiro256 state)", c.rng_state.size()));
+  if (c.rng_state[0] == 0 && c.rng_state[1] == 0 && c.rng_state[2] == 0 && c.rng_state[3] == 0)
+    k.fail("/rng_state", "all four words are 0 (not a generator state)");
+  for (const char* name : kCheckpointScalars) {
+    const auto it = c.scalars.find(name);
+    if (it == c.scalars.end()) k.fail(std::string("/scalars@") + name, "missing (a checkpoint holds every scalar)");
+    k.finite(std::string("/scalars@") + name, it->second);
+  }
+  k.in_range("/scalars@rebuilds", c.scalars.at("rebuilds"), 0, kMaxStep);
+  for (const auto& [name, v] : c.spectrum) k.finite("/spectrum/" + name, v);
+  // Contacts: ids are 0..N-1 (check_frame), so an id below N names an existing particle.
+  const double n = double(c.size());
+  std::vector<std::size_t> per(c.size(), 0);
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> pairs;
+  pairs.reserve(c.contacts());
+  for (std::size_t m = 0; m < c.contacts(); ++m) {
+    const std::uint64_t i = c.contact_i[m], j = c.contact_j[m];
+    if (double(i) >= n) k.fail_value("/contacts/i", m, double(i), fmt::format("an existing id, 0 to {}", c.size() - 1));
+    if (double(j) >= n) k.fail_value("/contacts/j", m, double(j), fmt::format("an existing id, 0 to {}", c.size() - 1));
+    if (i == j) k.fail(fmt::format("/contacts/i[{}]", m), fmt::format("particle {} in contact with itself", i));
+    if (++per[i] > kMaxSpringsPerParticle)
+      k.fail(fmt::format("/contacts/i[{}]", m),
+             fmt::format("particle {} has more than {} springs (allowed: {})", i, kMaxSpringsPerParticle, kMaxSpringsPerParticle));
+    pairs.emplace_back(i, j);
+  }
+  k.finite("/contacts/spring_x", c.spring_x);
+  k.finite("/contacts/spring_y", c.spring_y);
+  std::sort(pairs.begin(), pairs.end());
+  const auto dup = std::adjacent_find(pairs.begin(), pairs.end());
+  if (dup != pairs.end())
+    k.fail("/contacts", fmt::format("the pair ({}, {}) appears twice (one spring per ordered pair)", dup->first, dup->second));
 }
 
 }  // namespace
@@ -134,22 +178,29 @@ Checkpoint read_checkpoint_file(const std::string& path) {
   if (c.format_version >= 2 && f.exists("/spectrum"))
     for (const std::string& name : f.children("/spectrum"))
       c.spectrum[name] = f.read_1d<double>("/spectrum/" + name);
+  check_contents(path, c);
   return c;
 }
 
-Checkpoint read_checkpoint(const std::string& path) {
+Checkpoint read_checkpoint(const std::string& path, std::string* used, const CheckpointCheck& accept) {
+  const auto read = [&](const std::string& file) {
+    if (used) *used = file;
+    Checkpoint c = read_checkpoint_file(file);
+    if (accept) accept(c, file);
+    return c;
+  };
   std::string main_error;
   try {
-    return read_checkpoint_file(path);
-  } catch (const std::exception& e) {
+    return read(path);
+  } catch (const FileError& e) {
     main_error = e.what();
   }
   const std::string prev = prev_path(path);
   std::fprintf(stderr, "sheardem: checkpoint unusable: %s\nsheardem: falling back to %s\n",
                main_error.c_str(), prev.c_str());
   try {
-    return read_checkpoint_file(prev);
-  } catch (const std::exception& e) {
+    return read(prev);
+  } catch (const FileError& e) {
     throw FileError(
         fmt::format("no usable checkpoint: {}\n  and the previous one: {}", main_error, e.what()));
   }

@@ -4,6 +4,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -15,6 +16,13 @@ namespace sheardem::io {
 inline constexpr const char* kCheckpointFormat = "sheardem-checkpoint";
 // 2: /spectrum (the in-situ spectrum's accumulators). Version 1 files are still read (no spectrum).
 inline constexpr std::int64_t kCheckpointFormatVersion = 2;
+
+// The global scalars a checkpoint must hold (/scalars attributes; the restart reads each).
+inline constexpr const char* kCheckpointScalars[] = {"shear_work", "diss_normal", "diss_tangential", "diss_sliding",
+                                                     "kinetic0",   "elastic0",    "rebuilds"};
+// Most tangential springs one particle may carry in a file (a disk touches at most ~10 others in
+// these packings; the restart sizes its history rows by the largest count).
+inline constexpr std::size_t kMaxSpringsPerParticle = 64;
 
 struct Checkpoint {
   std::int64_t step = 0;
@@ -49,11 +57,19 @@ struct Checkpoint {
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 
 // Reads "<path>"; if it is missing or unreadable (truncated, garbage, wrong format), says so on
-// stderr and reads "<path>.prev". Throws std::runtime_error naming both files and both reasons
-// when neither is usable.
-Checkpoint read_checkpoint(const std::string& path);
+// stderr and reads "<path>.prev". `accept` (if given) is called on each file's contents with its
+// path and may reject it by throwing FileError (the caller's checks: a clock the deck cannot have
+// produced); any other exception it throws passes through (a deck problem: no fallback). Throws
+// FileError naming both files and both reasons when neither is usable. `used` (if given)
+// receives the file that was read.
+using CheckpointCheck = std::function<void(const Checkpoint&, const std::string& file)>;
+Checkpoint read_checkpoint(const std::string& path, std::string* used = nullptr, const CheckpointCheck& accept = {});
 
-// Reads exactly one file, no fallback (std::runtime_error with the file and object on failure).
+// Reads exactly one file, no fallback, and checks its contents (FileError naming the file, the
+// dataset or attribute, the index and the value): finite state, positive diameters, species 0 or
+// 1, ids unique in 0..N-1, positions and offset in [0, L), contacts naming two different existing
+// particles at most once with finite springs, every scalar of kCheckpointScalars present and
+// finite, a 4-word nonzero generator state, finite spectrum accumulators.
 Checkpoint read_checkpoint_file(const std::string& path);
 
 }  // namespace sheardem::io

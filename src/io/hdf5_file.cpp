@@ -152,6 +152,8 @@ H5File H5File::open_read(const std::string& path) {
   QuietHdf5 quiet;
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) hdf5_fail(path, "/", "no such file");
+  if (!S_ISREG(st.st_mode))  // a FIFO would block the open, a directory is no file
+    hdf5_fail(path, "/", S_ISDIR(st.st_mode) ? "a directory, not an HDF5 file" : "not a regular file (a FIFO or device?)");
   if (H5Fis_hdf5(path.c_str()) <= 0) hdf5_fail(path, "/", "not an HDF5 file (or truncated)");
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) hdf5_fail(path, "/", "cannot open the file (corrupt or truncated?)");

@@ -11,6 +11,7 @@
 #include "deck/resolved_attr.hpp"
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
+#include "io/frame_check.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace sheardem::io {
@@ -203,6 +204,20 @@ void write_snapshot(const std::string& path, const Snapshot& s) {
                         xdmf_document(xdmf_grid(file_name_of(path), n, s.time, "    ")));
 }
 
+namespace {
+// A field as the file stores it: "/particles/diameter", "/particles/position[:, 0]" (x).
+std::string snapshot_field_name(const char* member) {
+  std::string out = member;
+  for_each_snapshot_field([&](auto fd) {
+    using F = decltype(fd);
+    if (std::string(F::name) != member) return;
+    out = std::string(kParticles) + "/" + F::snapshot_dataset;
+    if (F::snapshot_column >= 0) out += fmt::format("[:, {}]", int(F::snapshot_column));
+  });
+  return out;
+}
+}  // namespace
+
 Snapshot read_snapshot(const std::string& path) {
   H5File f = H5File::open_read(path);
   check_format(f, kSnapshotFormat, kSnapshotFormatVersion);
@@ -230,6 +245,7 @@ Snapshot read_snapshot(const std::string& path) {
       for (std::size_t i = 0; i < n; ++i) F::of(s)[i] = it->second[3 * i + F::snapshot_column];
     }
   });
+  check_frame(FileCheck(path), s, snapshot_field_name);
   return s;
 }
 

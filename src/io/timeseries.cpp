@@ -2,11 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <cstdint>
 #include <set>
 #include <stdexcept>
 
 #include "io/atomic_write.hpp"
+#include "io/file_check.hpp"
 #include "io/format_check.hpp"
 
 namespace sheardem::io {
@@ -95,6 +98,22 @@ TimeSeries read_timeseries(const std::string& path) {
   for (std::size_t k = 0; k < ts.names.size(); ++k)
     ts.columns[k] =
         f.read_1d<double>("/timeseries/" + ts.names[k], static_cast<std::size_t>(n_rows));
+  // The clock columns, where present (a run's series has both; a restart checks its columns):
+  // finite and in order. The others may hold NaN (sigma_xy / p of a state without contacts).
+  const FileCheck check(path);
+  for (std::size_t k = 0; k < ts.names.size(); ++k)
+    for (std::size_t j = 0; j < k; ++j)
+      if (ts.names[j] == ts.names[k]) check.fail("/@columns", fmt::format("column '{}' appears twice", ts.names[k]));
+  for (const char* name : {"step", "strain"}) {
+    const auto it = std::find(ts.names.begin(), ts.names.end(), name);
+    if (it == ts.names.end()) continue;
+    const auto& c = ts.columns[std::size_t(it - ts.names.begin())];
+    const std::string field = std::string("/timeseries/") + name;
+    check.finite(field, c);
+    for (std::size_t r = 1; r < c.size(); ++r)
+      if (c[r] < c[r - 1])
+        check.fail(fmt::format("{}[{}]", field, r), fmt::format("{} after {}: the rows must be in order", c[r], c[r - 1]));
+  }
   for (const std::string& name : f.attr_names("/")) {
     if (kReserved.count(name)) continue;
     switch (f.attr_kind("/", name)) {

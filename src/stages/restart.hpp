@@ -4,7 +4,12 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <fmt/format.h>
+
+#include "deck/compare.hpp"
+#include "deck/deck.hpp"
 #include "io/checkpoint.hpp"
+#include "io/file_check.hpp"
 #include "io/snapshot.hpp"
 #include "stages/simulation.hpp"
 
@@ -97,13 +102,51 @@ io::Checkpoint make_checkpoint(Simulation<ExecSpace>& sim, const std::string& de
   return c;
 }
 
+// A restart continues the run that wrote the checkpoint `c` (read from `file`) under the deck
+// `p` (resolved text `deck`): the same physics (DeckError naming each changed key with both
+// values, exit 2), and a checkpoint whose N, L and clock that physics can have produced
+// (FileError: the next file is tried). run.strain may change (extending a run); when the
+// checkpoint is already past it, DeckError names run.strain.
+inline void check_restart(const Params& p, const std::string& deck, const io::Checkpoint& c, const std::string& file) {
+  std::vector<std::string> absent;
+  const auto changes = deck::trajectory_changes(c.deck, deck, &absent);
+  if (!changes.empty()) {
+    std::string list;
+    for (const auto& ch : changes) list += fmt::format("\n  {}: {} in the checkpoint, {} in this deck", ch.key, ch.before, ch.now);
+    throw DeckError(fmt::format("{}: --restart: this deck changes the physics of the run that wrote {}:{}\n"
+                                "  a restart continues the same trajectory; only [output], run.strain, run.backend, "
+                                "run.threads and run.progress_seconds may change (docs/deck.md \"Restarts\"). Put "
+                                "the values back, or start a new run in another --out",
+                                p.source, file, list),
+                    changes.front().key);
+  }
+  for (const auto& key : absent)
+    std::fprintf(stderr, "sheardem: warning: %s: its deck has no %s (an older sheardem): not compared\n",
+                 file.c_str(), key.c_str());
+  const io::FileCheck k(file);
+  if (std::int64_t(c.size()) != p.system.n_particles)
+    k.fail("/@n_particles", fmt::format("{} particles; its own deck says system.n_particles = {}", c.size(),
+                                        p.system.n_particles));
+  if (std::abs(c.box_length - p.system.box_length) > 1e-12 * p.system.box_length)
+    k.fail_value("/@box_length", c.box_length, fmt::format("L = {} of its deck", p.system.box_length));
+  const RunSettings run = RunSettings::from(p);
+  const double strain = run.strain_at(c.step), time = double(c.step) * p.run.dt;
+  if (std::abs(c.strain - strain) > 1e-9 * std::max(1.0, std::abs(strain)))
+    k.fail_value("/@strain", c.strain, fmt::format("step {} x dt x rate = {} of its deck", c.step, strain));
+  if (std::abs(c.time - time) > 1e-9 * std::max(1.0, time))
+    k.fail_value("/@time", c.time, fmt::format("step {} x dt = {} of its deck", c.step, time));
+  if (c.step > p.run.steps)
+    throw DeckError(fmt::format("{}: --restart: {} is at step {} (strain {:.6g}), past run.strain = {} (step {}): "
+                                "nothing is left to run; raise run.strain to extend the run",
+                                p.source, file, c.step, c.strain, p.run.strain, p.run.steps),
+                    "run.strain");
+}
+
 template <class ExecSpace>
 void restore_checkpoint(Simulation<ExecSpace>& sim, const io::Checkpoint& c) {
   const auto& p = sim.params();
   if (std::int64_t(c.size()) != p.system.n_particles || std::abs(c.box_length - p.system.box_length) > 1e-12 * c.box_length)
-    throw std::runtime_error("checkpoint does not match the deck: it has N = " + std::to_string(c.size()) +
-                             ", L = " + std::to_string(c.box_length) + "; the deck has N = " +
-                             std::to_string(p.system.n_particles) + ", L = " + std::to_string(p.system.box_length));
+    throw std::logic_error("restore_checkpoint: N or L differ from the deck (check_restart first)");
   HostSystem h{int(c.size())};
   for_each_field([&](auto f) {
     using F = decltype(f);

@@ -47,7 +47,15 @@ TEST(CheckpointSpectrum, StateThroughACheckpointFileContinuesBitForBit) {
     SpectrumStatistics whole(kGrid, kL, 1.0, 300);
     for (int i = 0; i < before; ++i) add_sample(whole, i);
 
-    io::Checkpoint c;
+    io::Checkpoint c;  // one resting particle: the reader checks the state too
+    c.box_length = kL;
+    c.id = {0};
+    c.species = {0};
+    c.diameter = {1.0};
+    c.x = c.y = {0.5 * kL};
+    c.vx = c.vy = c.omega = c.fx = c.fy = c.torque = {0.0};
+    c.rng_state = {1, 2, 3, 4};
+    for (const char* name : io::kCheckpointScalars) c.scalars[name] = 0.0;
     c.spectrum = whole.state();
     const std::string cp = (dir / "checkpoint.h5").string();
     io::write_checkpoint(cp, c);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,22 @@ std::vector<double> tricky(std::size_t n, double shift = 0) {
   return out;
 }
 
+// tricky(n, shift) restricted to what a field may hold (the readers check contents): the values in
+// [lo, hi) are kept (-0.0, denormals, 1/3, ...), the others replaced by ones in range.
+std::vector<double> tricky_in(std::size_t n, double shift, double lo, double hi) {
+  std::vector<double> v = tricky(n, shift);
+  const double span = std::isfinite(hi - lo) ? hi - lo : 10.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(v[i] >= lo && v[i] < hi)) v[i] = lo + span * std::fmod(0.137 * static_cast<double>(i) + 0.01 * shift + 0.5, 1.0);
+  return v;
+}
+std::vector<double> tricky_finite(std::size_t n, double shift) {
+  return tricky_in(n, shift, -std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
+}
+std::vector<double> tricky_positive(std::size_t n, double shift) {
+  return tricky_in(n, shift, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max());
+}
+
 std::string slurp(const std::string& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
@@ -83,15 +100,15 @@ Snapshot make_snapshot(std::size_t n, std::int64_t step) {
   s.le_offset = -0.0;
   s.box_length = 45.25;
   for (std::size_t i = 0; i < n; ++i) {
-    s.id.push_back(std::numeric_limits<std::uint64_t>::max() - i);
-    s.species.push_back(i % 2 ? -1 : 7);
+    s.id.push_back(n - 1 - i);  // ids 0..N-1 in any order
+    s.species.push_back(i % 2 ? 0 : 1);
   }
-  s.diameter = tricky(n, 1);
-  s.x = tricky(n, 2);
-  s.y = tricky(n, 3);
-  s.vx = tricky(n, 4);
-  s.vy = tricky(n, 5);
-  s.omega = tricky(n, 6);
+  s.diameter = tricky_positive(n, 1);
+  s.x = tricky_in(n, 2, 0, s.box_length);
+  s.y = tricky_in(n, 3, 0, s.box_length);
+  s.vx = tricky_finite(n, 4);
+  s.vy = tricky_finite(n, 5);
+  s.omega = tricky_finite(n, 6);
   s.deck = "[system]\nn_particles = 16 # \"quoted\" & <tagged>\n";
   return s;
 }
@@ -122,32 +139,33 @@ Checkpoint make_checkpoint(std::size_t n, std::size_t m, std::int64_t step) {
   c.box_length = 45.25;
   c.rng_state = {0x9E3779B97F4A7C15ull, 0ull, ~0ull, static_cast<std::uint64_t>(step)};
   for (std::size_t i = 0; i < n; ++i) {
-    c.id.push_back(1000 + i);
+    c.id.push_back((i + 7) % n);  // ids 0..N-1 in any order
     c.species.push_back(static_cast<std::int32_t>(i % 2));
   }
-  c.diameter = tricky(n, 0.5);
-  c.x = tricky(n, 1);
-  c.y = tricky(n, 2);
-  c.vx = tricky(n, 3);
-  c.vy = tricky(n, 4);
-  c.omega = tricky(n, 5);
-  c.fx = tricky(n, 6);
-  c.fy = tricky(n, 7);
-  c.torque = tricky(n, 8);
-  c.particle_accumulators["dissipation_normal"] = tricky(n, 9);
-  c.particle_accumulators["friction_work"] = tricky(n, 10);
-  for (std::size_t k = 0; k < m; ++k) {
-    c.contact_i.push_back(1000 + k);
-    c.contact_j.push_back(1000 + (k + 1) % n);
+  c.diameter = tricky_positive(n, 0.5);
+  c.x = tricky_in(n, 1, 0, c.box_length);
+  c.y = tricky_in(n, 2, 0, c.box_length);
+  c.vx = tricky_finite(n, 3);
+  c.vy = tricky_finite(n, 4);
+  c.omega = tricky_finite(n, 5);
+  c.fx = tricky_finite(n, 6);
+  c.fy = tricky_finite(n, 7);
+  c.torque = tricky_finite(n, 8);
+  c.particle_accumulators["dissipation_normal"] = tricky_finite(n, 9);
+  c.particle_accumulators["friction_work"] = tricky_finite(n, 10);
+  for (std::size_t k = 0; k < m; ++k) {  // the pairs (i, i + 1), then (i, i + 2), ...: each once
+    c.contact_i.push_back(k % n);
+    c.contact_j.push_back((k + 1 + k / n) % n);
   }
-  c.spring_x = tricky(m, 11);
-  c.spring_y = tricky(m, 12);
+  c.spring_x = tricky_finite(m, 11);
+  c.spring_y = tricky_finite(m, 12);
+  for (const char* name : kCheckpointScalars) c.scalars[name] = 0.25;
   c.scalars["shear_work"] = -0.0;
-  c.scalars["dissipation_tangential"] = std::numeric_limits<double>::denorm_min();
+  c.scalars["diss_tangential"] = std::numeric_limits<double>::denorm_min();
   c.scalars["step_marker"] = static_cast<double>(step);
   c.deck = "[run]\ndt = 0.004\n";
-  c.spectrum["blocks"] = tricky(3 * n + 1, 13);  // any lengths, empty ones too
-  c.spectrum["settings"] = tricky(6, 14);
+  c.spectrum["blocks"] = tricky_finite(3 * n + 1, 13);  // any lengths, empty ones too
+  c.spectrum["settings"] = tricky_finite(6, 14);
   c.spectrum["ky_shift_sum"] = {};
   return c;
 }
@@ -333,7 +351,7 @@ TEST_F(IoTest, StringAttributesFixedAndVariableLength) {
 // ---- time series ------------------------------------------------------------------------------
 
 TEST_F(IoTest, TimeSeriesRoundTripKeepsColumnOrderAndAttributes) {
-  TimeSeries ts({"strain", "time", "pressure", "a_last"});  // not alphabetical on purpose
+  TimeSeries ts({"shear", "time", "pressure", "a_last"});  // not alphabetical on purpose; no clock columns
   const std::vector<double> v = tricky(30);
   for (std::size_t r = 0; r < v.size(); ++r) ts.add_row({v[r], -v[r], 2 * v[r], 1.0 * r});
   ts.string_attrs["units"] = "m = 1, d_m = 1, t_m";
@@ -353,7 +371,7 @@ TEST_F(IoTest, TimeSeriesRoundTripKeepsColumnOrderAndAttributes) {
   H5File f = H5File::open_read(p);
   EXPECT_EQ(f.shape("/timeseries/pressure"), std::vector<hsize_t>{30});
   EXPECT_EQ(f.read_string_attr("/", "format"), kTimeSeriesFormat);
-  EXPECT_EQ(f.read_string_attr("/", "columns"), "strain,time,pressure,a_last");
+  EXPECT_EQ(f.read_string_attr("/", "columns"), "shear,time,pressure,a_last");
 }
 
 TEST_F(IoTest, TimeSeriesRejectsInconsistentInput) {
@@ -377,7 +395,7 @@ TEST_F(IoTest, TimeSeriesRejectsInconsistentInput) {
 // ---- snapshots --------------------------------------------------------------------------------
 
 TEST_F(IoTest, SnapshotRoundTripBitExact) {
-  for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{33}}) {
+  for (std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{33}}) {
     const Snapshot s = make_snapshot(n, 12);
     const std::string p = path("snapshot_n" + std::to_string(n) + ".h5");
     write_snapshot(p, s);
@@ -445,9 +463,11 @@ TEST_F(IoTest, CheckpointRoundTripBitExact) {
   const Checkpoint c = make_checkpoint(25, 40, 777);
   write_checkpoint(p, c);
   expect_same(c, read_checkpoint(p));
-  const Checkpoint empty = make_checkpoint(0, 0, 0);  // no particles, no contacts
-  write_checkpoint(p, empty);
-  expect_same(empty, read_checkpoint(p));
+  const Checkpoint alone = make_checkpoint(1, 0, 0);  // one particle, no contacts
+  write_checkpoint(p, alone);
+  expect_same(alone, read_checkpoint(p));
+  write_checkpoint(p, make_checkpoint(0, 0, 0));  // no particles: written, but not a state to restart
+  EXPECT_NE(error_of([&] { read_checkpoint_file(p); }).find("/@n_particles: 0 particles"), std::string::npos);
 }
 
 TEST_F(IoTest, CheckpointWithoutSpectrumHasNoSpectrumGroup) {
