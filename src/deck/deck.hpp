@@ -35,7 +35,7 @@ std::string resolved_toml(const Params& p);
 // The largest dt the deck accepts for this contact (src/physics/spring_dashpot.hpp, which also
 // has stiffness_from_restitution and restitution_from_stiffness).
 inline double stability_dt(const ContactParams& c) {
-  return stability_dt(c.k_n, c.eta_n, c.k_t, c.mu, c.rotation);
+  return stability_dt(c.k_n, c.eta_n, c.k_t, c.eta_t, c.mu, c.rotation);
 }
 
 }  // namespace sheardem

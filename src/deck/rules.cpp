@@ -82,7 +82,7 @@ void run_rules(const Section& s, const Section& shear, Params& p) {
   RunParams& r = p.run;
   const ContactParams& c = p.contact;
   const double rate = p.shear.rate;
-  r.dt_max = stability_dt(c.k_n, c.eta_n, c.k_t, c.mu, c.rotation);
+  r.dt_max = stability_dt(c.k_n, c.eta_n, c.k_t, c.eta_t, c.mu, c.rotation);
   if (!(std::isfinite(r.dt_max) && r.dt_max > 0))
     throw DeckError(fmt::format("{}: [contact]: the stability bound dt_max = {} is not a positive "
                                 "finite number; check k_n, eta_n, kt_over_kn",

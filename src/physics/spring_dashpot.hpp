@@ -31,18 +31,39 @@ inline double restitution_from_stiffness(double k_n, double eta_n) {
   return std::exp(-kPi / std::sqrt(ratio - 1.0));
 }
 
-// Largest stable velocity-Verlet step for the stiffest mode. Per contact: omega_n^2 = k_n / m_eff
-// = 2 k_n; tangential omega_t^2 = k_t (2 for translation + 4 for rotation of a disk with
-// I = m d^2 / 8 at contact radius d/2, i.e. 6 with spins, 2 without), 0 when mu = 0 (no
-// tangential spring). A disk has at most 6 contacts at once, so by Gershgorin
-// omega_max^2 <= 6 max(omega_n^2, omega_t^2). For a damped oscillator the explicit scheme is
-// stable for omega dt <= 2 (sqrt(1 + zeta^2) - zeta), zeta = eta_n / (2 sqrt(k_n m_eff)).
-inline double stability_dt(double k_n, double eta_n, double k_t, double mu, bool rotation) {
-  const double omega_n2 = 2.0 * k_n;
-  const double omega_t2 = mu > 0 ? k_t * (rotation ? 6.0 : 2.0) : 0.0;
-  const double omega_max = std::sqrt(6.0 * std::max(omega_n2, omega_t2));
-  const double zeta = eta_n / (2.0 * std::sqrt(0.5 * k_n));
-  return 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / omega_max;
+// The stability bound on dt (docs/deck.md, dt_max). The integrator (kernels/integrate.hpp,
+// stages/simulation.hpp step) is velocity Verlet whose forces at t + dt see the half-step
+// velocity c(t + dt/2): for one mode x'' + c x' + w^2 x = 0 the step is the leapfrog
+//   v' = (1 - dt c) v - dt w^2 x,  x' = x + dt v',
+// with det = 1 - dt c and trace = 2 - dt^2 w^2 - dt c; both roots lie in the unit circle iff
+//   dt^2 w^2 + 2 dt c < 4,  i.e.  dt < 2 (sqrt(1 + zeta^2) - zeta) / w = 4 / (c + sqrt(c^2 + 4 w^2)),
+// zeta = c / (2 w). The second form also holds for a pure dashpot (w = 0: dt < 2 / c).
+inline double damped_mode_dt(double w2, double c) { return 4.0 / (c + std::sqrt(c * c + 4.0 * w2)); }
+
+// A disk has at most this many contacts at once (the Gershgorin factor below).
+constexpr double kMaxContactsPerDisk = 6.0;
+
+// One contact between two disks of unit mass (every species has m = 1): its stiffness and its
+// damping per unit mass are k and eta times the inverse effective mass of the contact's motion,
+//   normal      1/m_i + 1/m_j = 2,
+//   tangential  1/m_i + 1/m_j + R_i^2/I_i + R_j^2/I_j = 2 + 4 = 6 with spins (I = m d^2 / 8 at
+//               the contact radius R = d / 2, so R^2 / I = 2 / m whatever the diameter: the
+//               small species is no stiffer than the large), 2 without.
+// The tangential mode exists only for a frictional law (mu > 0 and k_t or eta_t > 0, as
+// ContactLaw::frictional). With z contacts per disk the largest eigenvalue of M^-1 K (and of
+// M^-1 C) is at most z times the one contact's (Gershgorin on the contact-space matrix B B^T: a
+// contact's diagonal a, <= 2 (z - 1) neighbours sharing a disk, each coupling <= a / 2), so the
+// packing's bound is the one-contact bound of z k and z eta (z = `contacts`; 1: one contact).
+// Returns the smaller of the normal and the tangential bound (each mode on its own: the normal
+// and tangential parts of a contact are orthogonal).
+inline double stability_dt(double k_n, double eta_n, double k_t, double eta_t, double mu, bool rotation,
+                           double contacts = kMaxContactsPerDisk) {
+  const double normal = damped_mode_dt(contacts * 2.0 * k_n, contacts * 2.0 * eta_n);
+  const bool frictional = mu > 0 && (k_t > 0 || eta_t > 0);
+  if (!frictional) return normal;
+  const double inv_mass_t = rotation ? 6.0 : 2.0;
+  const double tangential = damped_mode_dt(contacts * inv_mass_t * k_t, contacts * inv_mass_t * eta_t);
+  return std::min(normal, tangential);
 }
 
 }  // namespace sheardem

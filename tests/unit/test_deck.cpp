@@ -136,7 +136,7 @@ TEST(Deck, EmptyDeckGivesPaperDefaults) {
   EXPECT_DOUBLE_EQ(p.contact.eta_n, p.contact.k_n);  // t_m = 1
   EXPECT_DOUBLE_EQ(p.contact.k_t, p.contact.k_n);
   EXPECT_FALSE(p.contact.given_stiffness);
-  EXPECT_NEAR(p.run.dt_max, 1.87, 0.01);
+  EXPECT_NEAR(p.run.dt_max, 1.316, 0.001);  // the tangential mode (spring_dashpot.hpp)
   EXPECT_EQ(p.run.steps, 20000000);  // ceil(2 / (2.5e-5 * 4e-3))
   EXPECT_FALSE(p.run.given_steps);
   EXPECT_EQ(p.output.timeseries_every, 10000);
@@ -176,11 +176,13 @@ TEST(Deck, StabilityBoundFollowsTheFormula) {
   ContactParams c;
   c.k_n = c.k_t = 2.0;
   c.eta_n = 0.1;
-  c.mu = 0;  // no tangential spring: the normal mode decides
-  const double zeta = 0.1 / (2 * std::sqrt(1.0));
-  EXPECT_DOUBLE_EQ(stability_dt(c), 2 * (std::sqrt(1 + zeta * zeta) - zeta) / std::sqrt(6 * 4.0));
-  c.mu = 0.5;  // with spins omega_t^2 = 6 k_t > 2 k_n
-  EXPECT_DOUBLE_EQ(stability_dt(c), 2 * (std::sqrt(1 + zeta * zeta) - zeta) / std::sqrt(6 * 12.0));
+  c.eta_t = 0.1;
+  c.mu = 0;  // no tangential spring: the normal mode decides, w^2 = 6 * 2 k_n, c = 6 * 2 eta_n
+  const double zeta_n = 6 * 2 * 0.1 / (2 * std::sqrt(6 * 4.0));
+  EXPECT_DOUBLE_EQ(stability_dt(c), 2 * (std::sqrt(1 + zeta_n * zeta_n) - zeta_n) / std::sqrt(6 * 4.0));
+  c.mu = 0.5;  // with spins the tangential mode, w^2 = 6 * 6 k_t, c = 6 * 6 eta_t, decides
+  const double zeta_t = 6 * 6 * 0.1 / (2 * std::sqrt(6 * 12.0));
+  EXPECT_NEAR(stability_dt(c), 2 * (std::sqrt(1 + zeta_t * zeta_t) - zeta_t) / std::sqrt(6 * 12.0), 1e-15);
 }
 
 TEST(Deck, StepsGivenDerivesStrain) {
