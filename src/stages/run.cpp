@@ -23,6 +23,7 @@
 #include "stages/simulation.hpp"
 #include "core/steady_state.hpp"
 #include "stages/timeseries_row.hpp"
+#include "stages/watchdog.hpp"
 
 namespace sheardem {
 namespace {
@@ -143,12 +144,9 @@ class Runner {
 
   void record_row() {
     const Totals t = sim_.record();
-    const auto& e = sim_.energy();
-    const RowContext c{double(sim_.step_count()), sim_.time(), sim_.strain(), sim_.box().offset,
-                       p_.system.box_length * p_.system.box_length, double(p_.system.n_particles),
-                       double(sim_.rebuilds()), e.work, e.diss_normal, e.diss_tangential, e.diss_sliding,
-                       e.kinetic0, e.elastic0};
+    const RowContext c = row_context(sim_);
     series_.add_row(timeseries_row(t, c));
+    check_health(sim_, t, c);  // the stability watchdog (stages/watchdog.hpp): exit 3 past a bound
   }
 
   void write_snapshot() {

@@ -101,6 +101,7 @@ class Simulation {
     energy_ = EnergyBudget{};
     energy_.kinetic0 = kinetic_energy(t);
     energy_.elastic0 = t.elastic_n + t.elastic_t;
+    overlap0_ = max_overlap(sys_, list_, box_);  // the watchdog's reference (stages/watchdog.hpp)
   }
 
   // One time step: velocity Verlet for the peculiar velocities with the affine shift.
@@ -198,6 +199,12 @@ class Simulation {
   }
 
   static double kinetic_energy(const Totals& t) { return 0.5 * (t.mcxx + t.mcyy + t.iww); }
+
+  // The largest overlap of any listed pair now (one reduction: the watchdog reads it at output
+  // rows only); 0 before the list is built. And the largest at the start of shear (begin_shear;
+  // 0 after a restart, which does not pass there).
+  double largest_overlap() const { return list_valid_ ? max_overlap(sys_, list_, box_) : 0.0; }
+  double start_overlap() const { return overlap0_; }
 
   // accessors
   const Params& params() const { return p_; }
@@ -302,6 +309,7 @@ class Simulation {
   double near_travel_ = kNever;                // the near slots' bound since their selection
   std::int64_t near_selections_ = 0;
   double strain_ = 0.0;
+  double overlap0_ = 0.0;  // largest overlap at the start of shear
   std::int64_t step_ = 0, rebuilds_ = 0, relax_steps_done_ = 0;
   bool force_rebuild_ = false, list_valid_ = false, history_loaded_ = false;
   StageTimes* profile_ = nullptr;
