@@ -19,6 +19,7 @@
 #include "cli/guarded.hpp"
 #include "deck/deck.hpp"
 #include "sheardem/config.hpp"
+#include "stages/memory_estimate.hpp"
 #include "stages/run.hpp"
 #include "sweep/sweep.hpp"
 
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   std::string deck_path, out_dir;
   std::vector<std::string> overrides;
   bool restart = false, quiet = false;
+  double max_memory_gib = 0;  // 0: the machine's physical memory
 
   auto* run = app.add_subcommand("run", "run the simulation of a deck");
   run->add_option("deck", deck_path, "input deck (TOML), e.g. inputs/quick.toml")->required();
@@ -39,10 +41,17 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output directory (default: output.dir of the deck)");
   run->add_flag("--restart", restart, "continue from <out>/checkpoint.h5");
   run->add_flag("--quiet", quiet, "no progress line on stderr");
+  const auto memory_option = [&](CLI::App* c) {
+    c->add_option("--max-memory", max_memory_gib, "refuse a run whose memory estimate exceeds this many GiB "
+                                                  "(default: the machine's memory)")
+        ->check(CLI::Range(1e-3, 1e6));
+  };
+  memory_option(run);
 
   auto* check = app.add_subcommand("check", "validate a deck and print it fully resolved");
   check->add_option("deck", deck_path, "input deck (TOML)")->required();
   check->add_option("--set", overrides, "override a deck value: section.key=value (repeatable)");
+  memory_option(check);
 
   const sheardem::cli::Command stages[] = {
       sheardem::cli::add_spectrum_command(app), sheardem::cli::add_theory_command(app),
@@ -77,12 +86,21 @@ int main(int argc, char** argv) {
   const int rc = guarded([&] {
     if (*run) sheardem::sweep::refuse_sweep_deck(deck_path, overrides);  // its points: `sheardem sweep`
     params = sheardem::load_deck(deck_path, overrides);
+    if (*run && run->count("--out") && out_dir.empty())
+      throw sheardem::DeckError(deck_path + ": --out '': an empty output directory; allowed: a path (or no --out: "
+                                "output.dir = \"" + params.output.dir + "\")", "output.dir");
+    // before any allocation: a run that cannot fit is refused here (exit 2), not in Kokkos
+    sheardem::refuse_if_too_big(params, max_memory_gib * double(1 << 30),
+                                max_memory_gib > 0 ? "--max-memory" : "this machine's memory");
     return 0;
   });
   if (rc != 0) return rc;
   const std::string resolved = sheardem::resolved_toml(params);
   if (*check) {
     std::fputs(resolved.c_str(), stdout);
+    std::printf("\n# memory estimate of this run: %s; this machine has %.0f MiB\n",
+                sheardem::estimate_run_memory(params).text().c_str(),
+                sheardem::machine_memory_bytes() / double(1 << 20));
     return 0;
   }
 

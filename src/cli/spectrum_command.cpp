@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "spectrum/grid.hpp"
 #include "spectrum/from_files.hpp"
 
 namespace sheardem::cli {
@@ -86,7 +87,9 @@ Command add_spectrum_command(CLI::App& parent) {
     try {
       if (!(args->tol > 0 && args->tol < 1)) throw std::invalid_argument("--tol must be in (0, 1)");
       if (!(args->mass > 0)) throw std::invalid_argument("--mass must be > 0");
-      if (args->grid < 4 || args->grid % 2) throw std::invalid_argument("--grid must be even and >= 4");
+      if (args->grid < 4 || args->grid % 2 || args->grid > spectrum::kMaxGrid)  // the deck's cap too
+        throw std::invalid_argument(fmt::format("--grid {}: allowed an even integer in [4, {}]", args->grid,
+                                                spectrum::kMaxGrid));
       static_cast<void>(spectrum::standard_bands(args->band_edges[0], args->band_edges[1], 1.0, 1));  // --band-edges
       const std::string grid = args->k_max > 0 ? " --k-max " + fmt::format("{}", args->k_max)
                                                 : " --grid " + std::to_string(args->grid);

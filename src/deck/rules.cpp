@@ -120,11 +120,13 @@ void output_rules(const Section&, Params& p) {
 void spectrum_rules(const Section& s, Params& p) {
   SpectrumParams& q = p.spectrum;
   if (s.has("grid") && s.has("k_max")) s.contradiction("grid", "k_max", "either grid or k_max");
-  if (q.grid % 2 != 0) s.fail("grid", "must be even", "an even integer in [4, 4096]");
+  if (q.grid % 2 != 0) s.fail("grid", "must be even", fmt::format("an even integer in [4, {}]", spectrum::kMaxGrid));
   if (s.has("k_max")) {
     const double k_max = s.real("k_max", 0, above(0));
     const double n = spectrum::grid_for_k_max(k_max, p.system.box_length);
-    if (!(n <= 4096)) s.fail("k_max", fmt::format("needs a grid of {} > 4096 points per axis", n), "k_max <= 2048 (2 pi / L)");
+    if (!(n <= spectrum::kMaxGrid))
+      s.fail("k_max", fmt::format("needs a grid of {} > {} points per axis", n, spectrum::kMaxGrid),
+             fmt::format("k_max <= {} (2 pi / L)", spectrum::kMaxGrid / 2));
     q.grid = std::max<std::int64_t>(4, static_cast<std::int64_t>(n));
   }
   if (q.band_edges.size() != 2 || !(q.band_edges[0] < q.band_edges[1]))

@@ -76,7 +76,16 @@ std::int64_t Section::integer(std::string_view key, std::int64_t fallback, Range
   const toml::node* n = node(key);
   if (n == nullptr) return fallback;
   const auto* v = n->as_integer();
-  if (v == nullptr) fail(key, "expected an integer", r.text(key));
+  if (v == nullptr) {
+    // an integer literal past int64 reaches here as a string (the --set bare-word rule) or fails
+    // in TOML: say the largest integer a deck holds, so the range cannot seem to contradict it
+    const auto* s = n->as_string();
+    const bool digits = s && !s->get().empty() &&
+                        s->get().find_first_not_of("+-0123456789_") == std::string::npos;
+    fail(key, digits ? "expected an integer; a deck's integers are at most 9223372036854775807 (2^63 - 1)"
+                     : "expected an integer",
+         r.text(key) + (digits ? " and <= 9223372036854775807" : ""));
+  }
   if (!r.contains(static_cast<double>(v->get()))) fail(key, "out of range", r.text(key));
   return v->get();
 }

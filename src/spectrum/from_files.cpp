@@ -44,7 +44,9 @@ int grid_of(const FilesRequest& r, double L) {
                                   " > " + std::to_string(kMaxGrid) + " points per axis");
     grid = int(g);
   }
-  if (grid < 4 || grid % 2) throw std::invalid_argument("--grid must be even and >= 4");
+  if (grid < 4 || grid % 2 || grid > kMaxGrid)  // the deck's cap (spectrum.grid) for the command line too
+    throw std::invalid_argument("--grid " + std::to_string(grid) + ": allowed an even integer in [4, " +
+                                std::to_string(kMaxGrid) + "]");
   return grid;
 }
 

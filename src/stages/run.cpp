@@ -12,9 +12,11 @@
 #include <map>
 #include <stdexcept>
 
+#include "deck/deck.hpp"
 #include "deck/resolved_attr.hpp"
 #include "io/atomic_write.hpp"
 #include "io/checkpoint.hpp"
+#include "io/file_check.hpp"
 #include "io/snapshot.hpp"
 #include "io/timeseries.hpp"
 #include "sheardem/config.hpp"
@@ -49,12 +51,26 @@ class Runner {
   }
 
   int run() {
-    std::filesystem::create_directories(dir_);
+    try {
+      std::filesystem::create_directories(dir_);
+      io::write_text_atomically(dir_ + "/.sheardem_write_test", "");  // writable, not only present
+      std::filesystem::remove(dir_ + "/.sheardem_write_test");
+    } catch (const std::exception& e) {
+      const bool flag = !opt_.out_dir.empty();
+      throw DeckError(fmt::format("{}: {} = \"{}\": cannot write there ({}); allowed: a directory this user can create "
+                                  "and write",
+                                  p_.source, flag ? "--out" : "output.dir", dir_, e.what()),
+                      "output.dir");
+    }
     const auto t0 = Clock::now();
+    std::string from;  // the checkpoint a restart reads (checkpoint.h5, or .prev after a fallback)
     if (opt_.restart) {  // before deck.resolved.toml: a refused restart leaves the folder as it was
-      const io::Checkpoint c = io::read_checkpoint(dir_ + "/checkpoint.h5");
+      const io::Checkpoint c = io::read_checkpoint(
+          dir_ + "/checkpoint.h5", &from,
+          [&](const io::Checkpoint& k, const std::string& file) { check_restart(p_, deck_, k, file); });
       restore_checkpoint(sim_, c);
-      restore_spectrum(c);
+      restore_spectrum(c, from);
+      snapshots_ = snapshots_up_to(c.step);
     }
     io::write_text_atomically(dir_ + "/deck.resolved.toml", deck_);
     if (opt_.restart) {
@@ -63,7 +79,7 @@ class Runner {
         const io::TimeSeries old = io::read_timeseries(ts);
         keep_rows_up_to(old, double(sim_.step_count()));
       }
-      fmt::print("restart: step {} strain {:.6g} from {}/checkpoint.h5{}\n", sim_.step_count(), sim_.strain(), dir_,
+      fmt::print("restart: step {} strain {:.6g} from {}{}\n", sim_.step_count(), sim_.strain(), from,
                  spectrum_.enabled() ? fmt::format(", in-situ spectrum at {} samples", spectrum_.samples()) : "");
     } else {
       sim_.initialize();
@@ -96,7 +112,8 @@ class Runner {
         ++next_snap;
       }
       if (snap) write_snapshot();
-      if (s % p_.output.checkpoint_every == 0 || s == total) write_checkpoint();
+      if (s % p_.output.checkpoint_every == 0 || s == total)
+        if (!write_checkpoint(s == opt_.abandon_mid_checkpoint_at_step)) return 137;  // as if killed (tests)
       if (!opt_.quiet && p_.run.progress_seconds > 0 &&
           std::chrono::duration<double>(Clock::now() - last_progress).count() >= p_.run.progress_seconds) {
         last_progress = Clock::now();
@@ -116,8 +133,18 @@ class Runner {
   }
 
  private:
+  // The rows of the time series up to the checkpoint's step: it is written before each checkpoint
+  // (write_checkpoint), so it always reaches the step of the checkpoint a restart reads.
   void keep_rows_up_to(const io::TimeSeries& old, double step) {
     const auto& steps = old.column("step");
+    if (old.rows() == 0 || steps.back() < step)
+      std::fprintf(stderr, "sheardem: warning: %s/timeseries.h5 ends at step %.0f, before the checkpoint's step %.0f: "
+                   "the rows in between are missing (a folder written before sheardem wrote the time series first)\n",
+                   dir_.c_str(), old.rows() ? steps.back() : -1.0, step);
+    for (const auto& name : series_.names)
+      if (std::find(old.names.begin(), old.names.end(), name) == old.names.end())
+        throw io::FileError(fmt::format("{}/timeseries.h5: /@columns: no '{}' column (this sheardem writes it): "
+                                        "the restart cannot continue this time series", dir_, name));
     for (std::size_t r = 0; r < old.rows(); ++r) {
       if (steps[r] > step) break;
       std::vector<double> row;
@@ -128,8 +155,7 @@ class Runner {
 
   // The in-situ spectrum from the checkpoint: its samples so far, or (version 1 checkpoints,
   // which cannot hold them) afresh from here, said on stderr.
-  void restore_spectrum(const io::Checkpoint& c) {
-    const std::string from = dir_ + "/checkpoint.h5";
+  void restore_spectrum(const io::Checkpoint& c, const std::string& from) {
     if (c.format_version < 2) {
       if (spectrum_.enabled())
         std::fprintf(stderr,
@@ -157,14 +183,37 @@ class Runner {
     io::write_snapshot_collection(dir_ + "/snapshots.xmf", snapshots_);
   }
 
-  void write_checkpoint() {
+  // The time series and the spectrum so far first, the checkpoint last: a kill between them
+  // leaves outputs that reach past the checkpoint, which a restart truncates (keep_rows_up_to),
+  // never a hole. Each write is atomic. Returns false when `abandon` (tests) stops it between.
+  bool write_checkpoint(bool abandon = false) {
     sim_.record();  // flush the per-particle tallies into the budget (a restart starts from zero)
     io::Checkpoint c = make_checkpoint(sim_, deck_);
     c.spectrum = spectrum_.state();  // this step's sample included (the loop samples before)
-    io::write_checkpoint(dir_ + "/checkpoint.h5", c);
     io::write_timeseries(dir_ + "/timeseries.h5", series_);
-    spectrum_.finish(dir_, deck_);  // the spectrum so far (atomic), so a kill loses one interval at most
+    spectrum_.finish(dir_, deck_);  // the spectrum so far, so a kill loses one interval at most
+    if (abandon) return false;
+    io::write_checkpoint(dir_ + "/checkpoint.h5", c);
     sim_.request_rebuild();  // the restarted run rebuilds here too: identical trajectories
+    return true;
+  }
+
+  // The snapshots a restart at `step` keeps listing in snapshots.xmf: the snapshot_<step>.h5 files
+  // of this folder up to that step (later ones are written again by the restarted run).
+  std::vector<std::pair<double, std::string>> snapshots_up_to(std::int64_t step) const {
+    std::vector<std::pair<std::int64_t, std::string>> found;
+    for (const auto& e : std::filesystem::directory_iterator(dir_)) {
+      const std::string name = e.path().filename().string();
+      long long k = -1;
+      char tail[8] = {0};
+      if (std::sscanf(name.c_str(), "snapshot_%lld.%3s", &k, tail) == 2 && std::string(tail) == "h5" && k >= 0 &&
+          k <= step && name == fmt::format("snapshot_{:09d}.h5", k))
+        found.emplace_back(k, name);
+    }
+    std::sort(found.begin(), found.end());
+    std::vector<std::pair<double, std::string>> out;
+    for (const auto& [k, name] : found) out.emplace_back(double(k) * p_.run.dt, name);
+    return out;
   }
 
   void progress(std::int64_t first, Clock::time_point start) {

@@ -14,9 +14,13 @@ struct RunOptions {
   // Tests only (no command-line flag): after this step, return at once as a kill -9 would leave
   // the folder -- no final outputs, no run.complete; run_simulation then returns 137. < 0: off.
   std::int64_t abandon_after_step = -1;
+  // Tests only: at this checkpoint step, return 137 after the time series is written and before
+  // the checkpoint is (the worst moment for a kill). < 0: off.
+  std::int64_t abandon_mid_checkpoint_at_step = -1;
 };
 
-// Returns the process exit status (0 ok). Throws DeckError / SimulationError / runtime_error.
+// Returns the process exit status (0 ok). Throws DeckError / io::FileError / SimulationError /
+// runtime_error.
 int run_simulation(const Params& p, const std::string& resolved_deck, const RunOptions& opt);
 
 // One line per fact: execution space, threads, Kokkos version, precision, build type.
