@@ -21,9 +21,11 @@ run_case() {
     grep -v "^Kokkos::OpenMP\|^  In general\|^  For " "$log" | tail -3 | sed 's/^/  /'
   fi
 }
-run_case dt_near_bound   --set run.dt=1.7 --set run.strain=0.5           # 0.91 dt_max
-run_case dt_above_bound  --set run.dt=1.9 --set run.strain=0.5           # > dt_max = 1.867: refused
-run_case dt_large_fast   --set run.dt=1.6 --set shear.rate=0.025 --set run.strain=2
+# dt_max = 1.3163770984868262 for these constants (set by the tangential mode; until 2026-12-22 the
+# bound ignored the tangential dashpot and was 1.867, and these cases used dt = 1.7, 1.9 and 1.6)
+run_case dt_near_bound   --set run.dt=1.2 --set run.strain=0.5           # 0.91 dt_max
+run_case dt_above_bound  --set run.dt=1.4 --set run.strain=0.5           # > dt_max = 1.316: refused
+run_case dt_large_fast   --set run.dt=1.1 --set shear.rate=0.025 --set run.strain=2   # 0.84 dt_max
 run_case phi_0.70        --set system.phi=0.70 --set run.dt=0.1 --set run.strain=1
 run_case phi_0.90        --set system.phi=0.90 --set run.dt=0.1 --set run.strain=0.5
 run_case phi_0.95        --set system.phi=0.95 --set run.dt=0.1 --set run.strain=0.2
