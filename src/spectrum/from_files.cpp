@@ -1,10 +1,12 @@
 #include "spectrum/from_files.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
 #include "core/constants.hpp"
+#include "io/file_check.hpp"
 #include "spectrum/grid.hpp"
 #include "spectrum/input.hpp"
 
@@ -23,6 +25,13 @@ DView device_copy(const std::vector<double>& v) {
 }
 
 std::vector<Frame> read_frames(const std::string& path, std::optional<double> rate) {
+  // an input must be a regular file: a FIFO would block the open, a directory reads as empty
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw io::FileError(path + ": no such file");
+  if (!std::filesystem::is_regular_file(st))
+    throw io::FileError(path + (std::filesystem::is_directory(st) ? ": a directory" : ": not a regular file (a FIFO or device?)") +
+                        ", not a snapshot or LAMMPS dump");
   if (is_hdf5(path)) return {read_sheardem_snapshot(path)};
   std::vector<Frame> frames = read_lammps_dump(path);
   for (auto& f : frames) remove_mean_flow(f, rate);

@@ -37,8 +37,9 @@ void refuse_if_too_big(const Params& p, double limit_bytes, const std::string& l
   throw DeckError(
       fmt::format("{}: {} = {}: the run needs {}, more than the {} of {}; allowed: {}", p.source, key,
                   spectrum ? p.spectrum.grid : p.system.n_particles, e.text(), mib(limit), limit_source,
-                  spectrum ? std::string("a smaller spectrum.grid or spectrum.k_max")
-                           : fmt::format("n_particles <= about {:.3g} here, or a machine with more memory", fit)),
+                  spectrum   ? std::string("a smaller spectrum.grid or spectrum.k_max")
+                  : fit >= 2 ? fmt::format("n_particles <= about {:.3g} here, or a machine with more memory", fit)
+                             : fmt::format("a limit above the fixed {} and the spectrum's {}", mib(e.fixed), mib(e.spectrum))),
       key);
 }
 

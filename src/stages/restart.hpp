@@ -114,9 +114,10 @@ inline void check_restart(const Params& p, const std::string& deck, const io::Ch
     std::string list;
     for (const auto& ch : changes) list += fmt::format("\n  {}: {} in the checkpoint, {} in this deck", ch.key, ch.before, ch.now);
     throw DeckError(fmt::format("{}: --restart: this deck changes the physics of the run that wrote {}:{}\n"
-                                "  a restart continues the same trajectory; only [output], run.strain, run.backend, "
-                                "run.threads and run.progress_seconds may change (docs/deck.md \"Restarts\"). Put "
-                                "the values back, or start a new run in another --out",
+                                "  a restart continues the same trajectory; only [output], run.strain (or run.steps), "
+                                "run.backend, run.skin, run.reorder_every, run.progress_seconds and the threads may "
+                                "change (docs/deck.md \"Restarts\"). Put the values back, or start a new run in "
+                                "another --out",
                                 p.source, file, list),
                     changes.front().key);
   }
