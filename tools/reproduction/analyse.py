@@ -20,7 +20,8 @@ compact HDF5 per run, D/<deck>/<point>/seed<k>.h5 (default D = docs/reproduction
     inputs of the large and meso bands); /halves/<lo>-<hi>/bands/<name>/{A,A_se}; /structure: S(k)
     shells, per-shell A and bands; attributes run (JSON: deck values), observables (JSON), claims (JSON).
 build (committed files only): reads D and writes
-    fig1.json (the N series), fig2.json (the 3 x 3 grid at N 16384), dt_paper_rate.json (dt 4e-3 against
+    fig1.json (the N series), fig2.json (the 3 x 3 grid at N 16384), fig2_N131072.json (the grid at the paper's
+    N 131072: fig2_N131072_{low,high} and paper_N131072), dt_paper_rate.json (dt 4e-3 against
     0.1 at 2.5e-5), dt_check.json (dt 0.02 against 0.1 at 2.5e-4), paper_N131072.json (issue 25), every point with `bands` (per band:
     seed mean, se by the seed-ensemble rule, systematic, verdict), `k_half`, `A_k` (per shell, k d_m < 1),
     the grain-weighted j >= 3 index (not a verdict), observables, claims. The claims table of
@@ -338,8 +339,12 @@ def build(data_dir, json_dir):
     figs = {"fig1": [], "fig2": [], "dt_paper_rate": [], "dt_check": []}
     for (deck, phi, rate, N, dt), rows in sorted(points.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2], kv[0][3], kv[0][4])):
         rows.sort(key=lambda r: r["seed"])
-        name = "fig1" if deck.startswith("fig1") else "fig2" if deck.startswith("fig2") else deck
+        # fig2_N131072_*: the grid at the paper's N (issue 25), with paper_N131072's point (0.84, 2.5e-5)
+        name = ("fig2_N131072" if deck.startswith("fig2_N131072") else "fig1" if deck.startswith("fig1")
+                else "fig2" if deck.startswith("fig2") else deck)
         figs.setdefault(name, []).append((deck, rows))  # any other deck: <deck>.json (paper_N131072)
+        if deck == "paper_N131072":
+            figs.setdefault("fig2_N131072", []).append((deck, rows))
     # Fig. 1's two decks (seed 1 and seed 2) are one series: one point per N
     out = {}
     for name, items in figs.items():

@@ -7,6 +7,7 @@ Writes
     fig1_A_of_k.png   the N series (phi0 0.84, 2.5e-5): per-shell A_j(k d_m) with se, one curve per N;
                       does A collapse at fixed k, does A(dk) grow with N?
     fig2_A_of_k.png   the grid: one panel per phi0, one curve per rate
+    fig2_N131072_A_of_k.png   the grid at N 131072, with the N 16384 curves dashed
     dt_A_of_k.png     dt 4e-3 against 0.1 at 2.5e-5 (and 0.02 against 0.1 at 2.5e-4), if present
 Each figure shades the bands (large < 0.5, meso 0.5-1.5) and marks k_half per curve.
 """
@@ -41,9 +42,9 @@ def shade(ax):
     ax.text(0.52, 0.02, "meso", transform=ax.get_xaxis_transform(), color="tab:orange", fontsize=8)
 
 
-def curve(ax, p, label, color):
+def curve(ax, p, label, color, fmt="o-", alpha=1.0):
     k, A, se = (np.asarray(p["A_k"][x], float) for x in ("k", "A", "A_se"))
-    ax.errorbar(k, A, yerr=se, fmt="o-", ms=3, lw=1, capsize=1.5, color=color, label=label)
+    ax.errorbar(k, A, yerr=se, fmt=fmt, ms=3, lw=1, capsize=1.5, color=color, label=label, alpha=alpha)
     kh = p["k_half"]["k_half"]
     if kh is not None and np.isfinite(kh):
         ax.axvline(kh, color=color, ls=":", lw=1)
@@ -78,7 +79,8 @@ def fig1(pts, out):
              r"Fig. 1 series by scale: $\phi_0 = 0.84$, $\dot\gamma t_m = 2.5\times10^{-5}$; dotted: $k_{1/2}$", out)
 
 
-def fig2(pts, out):
+def fig2(pts, out, reference=(), title="Fig. 2 grid by scale: per-shell A_j with se (seed means); dotted: k_half"):
+    """reference: points of another N drawn dashed and faded beside the same phi0 and rate."""
     if not pts:
         return
     phis = sorted({p["phi0"] for p in pts}, reverse=True)
@@ -90,10 +92,13 @@ def fig2(pts, out):
         for p, c in zip(sel, ("tab:blue", "tab:red", "tab:gray")):
             b = p["bands"]["large"]
             curve(ax, p, rf"$\dot\gamma$ {p['rate']:g}: large {b['A']:+.2f} ± {b['A_se']:.2f} ({b['verdict']})", c)
+            for q in reference:
+                if q["phi0"] == phi and q["rate"] == p["rate"]:
+                    curve(ax, q, f"  N {q['N']}: large {q['bands']['large']['A']:+.2f}", c, fmt="s--", alpha=0.45)
         ax.set_title(rf"$\phi_0 = {phi}$, N = {sel[0]['N']}", fontsize=9)
         ax.legend(fontsize=6.5, loc="upper right")
         ax.set_ylim(-0.4, 1.6)
-    fig.suptitle("Fig. 2 grid by scale: per-shell A_j with se (seed means); dotted: k_half", fontsize=9)
+    fig.suptitle(title, fontsize=9)
     save(fig, out)
 
 
@@ -111,6 +116,8 @@ def main():
     a = ap.parse_args()
     fig1(load(a.json_dir, "fig1"), os.path.join(a.out_dir, "fig1_A_of_k.png"))
     fig2(load(a.json_dir, "fig2"), os.path.join(a.out_dir, "fig2_A_of_k.png"))
+    fig2(load(a.json_dir, "fig2_N131072"), os.path.join(a.out_dir, "fig2_N131072_A_of_k.png"), load(a.json_dir, "fig2"),
+         "Fig. 2 grid at the paper's N = 131072 (solid, dk = 0.018) beside N = 16384 (dashed); dotted: k_half")
     fig_dt(load(a.json_dir, "dt_paper_rate") + load(a.json_dir, "dt_check"), os.path.join(a.out_dir, "dt_A_of_k.png"))
 
 

@@ -438,7 +438,36 @@ def table_paper():
     return "\n".join(rows)
 
 
-TABLES = {"paper": table_paper, "fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls}
+def table_fig2_N131072():
+    """The grid at the paper's N (issue 25) point by point beside the N 16384 grid: what 8x more k resolution
+    (dk 0.0177 against 0.050) changes. z = (A_131072 - A_16384) / sqrt(se^2 + se^2), large band."""
+    big, small = load("fig2_N131072"), load("fig2")
+    rows = ["| phi0 | rate | seeds | large, N 131072 (verdict) | large, N 16384 (verdict) | z | meso 131072 / 16384 | "
+            "k_half d_m 131072 / 16384 | A_1 (k d_m 0.018) | T | p / k_n | sigma_xy / k_n | Z |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    pts = {(round(p["phi0"], 3), p["rate"]): p for p in (big or {"points": []})["points"]}
+    ref = {(round(p["phi0"], 3), p["rate"]): p for p in (small or {"points": []})["points"]}
+    for phi in (0.84, 0.8, 0.7):
+        for rate in (2.5e-5, 2.5e-4, 2.5e-3):
+            q = ref.get((phi, rate))
+            p = next((v for (f, r), v in pts.items() if _eq(f, phi) and _eq(r, rate)), None)
+            qb = q["bands"] if q else None
+            if p is None:
+                rows.append(f"| {phi} | {rate:g} | 0 | not run yet | {verdict_cell(qb['large']) if qb else 'n/a'} | | | | | | | | |")
+                continue
+            b, o, ak = p["bands"], p["observables"], p["A_k"]
+            z = ((b["large"]["A"] - qb["large"]["A"]) / math.hypot(b["large"]["A_se"], qb["large"]["A_se"])
+                 if qb and math.isfinite(b["large"]["A"]) and math.isfinite(qb["large"]["A"]) else float("nan"))
+            a1 = f"{ak['A'][0]:+.2f} ± {ak['A_se'][0]:.2f}" if ak["k"] else "n/a"
+            rows.append(f"| {phi} | {rate:g} | {len(p['seeds'])} | {verdict_cell(b['large'])} | "
+                        f"{verdict_cell(qb['large']) if qb else 'n/a'} | {z:+.1f} | {pm(b['meso'], 3)} / "
+                        f"{pm(qb['meso'], 3) if qb else 'n/a'} | {kh(p)} / {kh(q) if q else 'n/a'} | {a1} | "
+                        f"{o['T']['mean']:.3g} ± {o['T']['se']:.1g} | {o['p']['mean']:.4g} ± {o['p']['se']:.1g} | "
+                        f"{o['sxy']['mean']:.4g} ± {o['sxy']['se']:.1g} | {o['Z']['mean']:.3f} ± {o['Z']['se']:.3f} |")
+    return "\n".join(rows)
+
+
+TABLES = {"fig2_N131072": table_fig2_N131072, "paper": table_paper, "fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls}
 
 TABLE_RE = re.compile(r"(<!--table:(\w+)-->\n)(.*?)(\n<!--/table-->)", re.S)
 VALUE_RE = re.compile(r"(<!--v ([^>]*?)-->)(.*?)(<!--/v-->)", re.S)
