@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -67,7 +66,14 @@ int run_anisotropy(const AnisotropyArgs& a) {
   const io::FileCheck check(a.file);
   check.finite(a.kx, kx);
   check.finite(a.ky, ky);
-  check.in_range(a.map, E, 0, std::numeric_limits<double>::max());  // a power spectrum: finite, >= 0
+  // NaN marks a bin without a value (k = 0, a theory map where its construction is invalid) and is
+  // skipped by the binning; an infinity is a broken file, and a map needs one value at least
+  std::size_t values = 0;
+  for (std::size_t i = 0; i < E.size(); ++i) {
+    if (std::isinf(E[i])) check.fail_value(a.map, i, E[i], "finite, or NaN for a bin without a value");
+    values += std::isfinite(E[i]) ? 1 : 0;
+  }
+  if (values == 0) check.fail(a.map, "no finite value");
   // the spectrum stage's mean Lees-Edwards shift of each row's k_y, when the file has it (as the stage fits)
   std::vector<double> shift;
   if (a.map == "/map/E" && f.exists("/grid/ky_shift_mean")) {
