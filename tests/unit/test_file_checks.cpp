@@ -152,6 +152,23 @@ void expect_no_bare_std_text(const std::string& m) {
     EXPECT_EQ(m.find(bare), std::string::npos) << "bare '" << bare << "' in: " << m;
 }
 
+// `read` must throw a FileError naming the file and the field, without bare std:: text; 1 if it did.
+int expect_file_error(const std::function<void()>& read, const std::string& file, const char* name, const char* field) {
+  try {
+    read();
+    ADD_FAILURE() << name << ": read without an error";
+  } catch (const FileError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file), std::string::npos) << name << ": the file is not named: " << m;
+    EXPECT_NE(m.find(field), std::string::npos) << name << ": '" << field << "' is not named: " << m;
+    expect_no_bare_std_text(m);
+    return 1;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << name << ": not a FileError: " << e.what();
+  }
+  return 0;
+}
+
 TEST_F(FileChecks, EveryCorruptedCheckpointIsAFileErrorNamingFileAndField) {
   const std::string good = path("good.h5");
   write_checkpoint(good, valid_checkpoint());
@@ -162,18 +179,7 @@ TEST_F(FileChecks, EveryCorruptedCheckpointIsAFileErrorNamingFileAndField) {
     k.apply(c);
     const std::string p = path(std::string("checkpoint_") + k.name + ".h5");
     write_checkpoint(p, c);  // the writer checks only lengths and names: a corrupted file on disk
-    try {
-      read_checkpoint_file(p);
-      ADD_FAILURE() << k.name << ": read without an error";
-    } catch (const FileError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find(p), std::string::npos) << k.name << ": the file is not named: " << m;
-      EXPECT_NE(m.find(k.field), std::string::npos) << k.name << ": '" << k.field << "' is not named: " << m;
-      expect_no_bare_std_text(m);
-      ++cases;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << k.name << ": not a FileError: " << e.what();
-    }
+    cases += expect_file_error([&] { read_checkpoint_file(p); }, p, k.name, k.field);
   }
   EXPECT_EQ(cases, int(checkpoint_corruptions().size()));
 }
@@ -225,17 +231,7 @@ TEST_F(FileChecks, EveryCorruptedSnapshotIsAFileErrorNamingFileAndField) {
     k.apply(s);
     const std::string p = path(std::string("snapshot_") + k.name + ".h5");
     write_snapshot(p, s);
-    try {
-      read_snapshot(p);
-      ADD_FAILURE() << k.name << ": read without an error";
-    } catch (const FileError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find(p), std::string::npos) << k.name << ": " << m;
-      EXPECT_NE(m.find(k.field), std::string::npos) << k.name << ": '" << k.field << "' is not named: " << m;
-      expect_no_bare_std_text(m);
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << k.name << ": not a FileError: " << e.what();
-    }
+    expect_file_error([&] { read_snapshot(p); }, p, k.name, k.field);
   }
 }
 

@@ -55,21 +55,12 @@ io::Checkpoint valid_checkpoint(std::size_t n, bool spectrum) {
 void read_and_check(const std::string& path, Invariants& inv) {
   const io::Checkpoint c = io::read_checkpoint_file(path);
   const std::size_t n = c.size();
-  inv.at_least("step", double(c.step), 0);
-  inv.finite("time", c.time);
-  inv.finite("strain", c.strain);
-  inv.finite("lees_edwards_offset", c.le_offset);
-  inv.positive("box_length", c.box_length);
-  for (const auto* v : {&c.species}) inv.length("species", v->size(), n);
+  frame_invariants(c, inv);
   for (const auto& [name, v] : std::vector<std::pair<const char*, const std::vector<double>*>>{
-           {"diameter", &c.diameter}, {"x", &c.x}, {"y", &c.y}, {"vx", &c.vx}, {"vy", &c.vy},
-           {"omega", &c.omega}, {"fx", &c.fx}, {"fy", &c.fy}, {"torque", &c.torque}}) {
+           {"fx", &c.fx}, {"fy", &c.fy}, {"torque", &c.torque}}) {
     inv.length(name, v->size(), n);
     inv.finite(name, *v);
   }
-  inv.positive("diameter", c.diameter);
-  inv.ids("id", c.id);
-  inv.species("species", c.species);
   for (const auto& [name, v] : c.particle_accumulators) {
     inv.length("accumulator", v.size(), n);
     inv.finite("accumulator", v);
@@ -83,18 +74,14 @@ void read_and_check(const std::string& path, Invariants& inv) {
   for (const auto& [name, v] : c.scalars) inv.finite("scalar", v);
 }
 
-const std::vector<BaseFile>& bases() {
-  static const std::vector<BaseFile> b = [] {
-    std::vector<BaseFile> out;
-    for (std::size_t n = 4; n <= 8; ++n)
-      for (bool spectrum : {false, true}) {
-        const std::string path = scratch_dir() + "/valid.h5";
-        io::write_checkpoint(path, valid_checkpoint(n, spectrum));
-        out.push_back({load_model(path), n});
-      }
-    check_bases(out, read_and_check);
-    return out;
-  }();
+const std::vector<BaseFile>& bases() {  // N 4..8, each with and without a spectrum
+  static const std::vector<BaseFile> b = make_bases(
+      10,
+      [](const std::string& path, std::size_t k) {
+        io::write_checkpoint(path, valid_checkpoint(4 + k / 2, k % 2 == 1));
+        return std::uint64_t(4 + k / 2);
+      },
+      read_and_check);
   return b;
 }
 

@@ -36,36 +36,17 @@ io::Snapshot valid_snapshot(std::size_t n) {
 }
 
 void read_and_check(const std::string& path, Invariants& inv) {
-  const io::Snapshot s = io::read_snapshot(path);
-  const std::size_t n = s.size();
-  inv.at_least("step", double(s.step), 0);
-  inv.finite("time", s.time);
-  inv.finite("strain", s.strain);
-  inv.finite("lees_edwards_offset", s.le_offset);
-  inv.positive("box_length", s.box_length);
-  inv.length("species", s.species.size(), n);
-  for (const auto& [name, v] : std::vector<std::pair<const char*, const std::vector<double>*>>{
-           {"diameter", &s.diameter}, {"x", &s.x}, {"y", &s.y}, {"vx", &s.vx}, {"vy", &s.vy},
-           {"omega", &s.omega}}) {
-    inv.length(name, v->size(), n);
-    inv.finite(name, *v);
-  }
-  inv.positive("diameter", s.diameter);
-  inv.ids("id", s.id);
-  inv.species("species", s.species);
+  frame_invariants(io::read_snapshot(path), inv);
 }
 
-const std::vector<BaseFile>& bases() {
-  static const std::vector<BaseFile> b = [] {
-    std::vector<BaseFile> out;
-    for (std::size_t n = 4; n <= 8; ++n) {
-      const std::string path = scratch_dir() + "/valid.h5";
-      io::write_snapshot(path, valid_snapshot(n));
-      out.push_back({load_model(path), n});
-    }
-    check_bases(out, read_and_check);
-    return out;
-  }();
+const std::vector<BaseFile>& bases() {  // N 4..8
+  static const std::vector<BaseFile> b = make_bases(
+      5,
+      [](const std::string& path, std::size_t k) {
+        io::write_snapshot(path, valid_snapshot(4 + k));
+        return std::uint64_t(4 + k);
+      },
+      read_and_check);
   return b;
 }
 

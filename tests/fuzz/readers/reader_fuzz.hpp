@@ -78,4 +78,38 @@ void check_bases(const std::vector<BaseFile>& bases, ReadAndCheck&& read_and_che
   }
 }
 
+// The valid base files: `write(path, k)` writes the k-th (k < count) with the project's writer and
+// returns its N; each is loaded as a model and checked (check_bases) once.
+template <class Write, class ReadAndCheck>
+std::vector<BaseFile> make_bases(std::size_t count, Write&& write, ReadAndCheck&& read_and_check) {
+  std::vector<BaseFile> out;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::string path = scratch_dir() + "/valid.h5";
+    const std::uint64_t n = write(path, k);
+    out.push_back({load_model(path), n});
+  }
+  check_bases(out, read_and_check);
+  return out;
+}
+
+// The invariants a returned snapshot and checkpoint share: the frame header and the particle state.
+template <class Frame>
+void frame_invariants(const Frame& s, Invariants& inv) {
+  const std::size_t n = s.size();
+  inv.at_least("step", double(s.step), 0);
+  inv.finite("time", s.time);
+  inv.finite("strain", s.strain);
+  inv.finite("lees_edwards_offset", s.le_offset);
+  inv.positive("box_length", s.box_length);
+  inv.length("species", s.species.size(), n);
+  for (const auto& [name, v] : std::vector<std::pair<const char*, const std::vector<double>*>>{
+           {"diameter", &s.diameter}, {"x", &s.x}, {"y", &s.y}, {"vx", &s.vx}, {"vy", &s.vy}, {"omega", &s.omega}}) {
+    inv.length(name, v->size(), n);
+    inv.finite(name, *v);
+  }
+  inv.positive("diameter", s.diameter);
+  inv.ids("id", s.id);
+  inv.species("species", s.species);
+}
+
 }  // namespace sheardem::fuzz
