@@ -63,4 +63,13 @@ std::vector<KeyChange> trajectory_changes(const std::string& checkpoint_deck, co
   return out;
 }
 
+std::string without_derived_tables(const std::string& text, const std::string& source) {
+  toml::table t = parse_toml(text, source);
+  for (auto&& [name, section] : t)
+    if (auto* s = section.as_table()) s->erase("derived");
+  std::ostringstream os;
+  os << t;
+  return os.str();
+}
+
 }  // namespace sheardem::deck

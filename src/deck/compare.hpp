@@ -19,4 +19,9 @@ struct KeyChange {
 std::vector<KeyChange> trajectory_changes(const std::string& checkpoint_deck, const std::string& restart_deck,
                                           std::vector<std::string>* absent = nullptr);
 
+// `text` (a resolved deck) without its [<section>.derived] tables: those are checks of the rules of
+// the sheardem that wrote it (a later one may derive another dt_max), not inputs. For comparing a
+// folder's deck with a sweep point's by their inputs.
+std::string without_derived_tables(const std::string& text, const std::string& source);
+
 }  // namespace sheardem::deck

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "deck/compare.hpp"
 #include "deck/deck.hpp"
 #include "io/atomic_write.hpp"
 #include "io/format_check.hpp"
@@ -59,7 +60,8 @@ State run_state(const Run& r) {
   if (exists(resolved)) {
     std::string theirs;
     try {
-      Params q = parse_deck(read_file(resolved), resolved);
+      // by its inputs: the derived tables are the checks of the sheardem that wrote it
+      Params q = parse_deck(deck::without_derived_tables(read_file(resolved), resolved), resolved);
       q.output.dir = r.params.output.dir;  // the same folder, however it was spelt
       q.source = r.params.source;
       theirs = resolved_toml(q);
