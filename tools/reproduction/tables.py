@@ -99,7 +99,12 @@ def value(spec):
 
 def kh(p):
     """k_half only where it means something: the large band resolved (present)."""
-    return pm(p["k_half"], 2) if p["bands"]["large"]["verdict"] == "present" else "n/a (large band not resolved)"
+    if p["bands"]["large"]["verdict"] != "present":
+        return "n/a (large band not resolved)"
+    se = p["k_half"]["k_half_se"]
+    if se is None or not math.isfinite(se):  # A(k) does not fall to half the large band below k_max
+        return f"none below k d_m {p['k_half']['k_half']:.2f}"
+    return pm(p["k_half"], 2)
 
 
 def verdict_cell(b):
