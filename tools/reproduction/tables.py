@@ -474,7 +474,8 @@ def table_fig2_N131072():
 
 TABLES = {"fig2_N131072": table_fig2_N131072, "paper": table_paper, "fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls}
 
-TABLE_RE = re.compile(r"(<!--table:(\w+)-->\n)(.*?)(\n<!--/table-->)", re.S)
+# an empty table body (a new marker pair) must not reach the next table's end: the closing newline is optional
+TABLE_RE = re.compile(r"(<!--table:(\w+)-->\n)(.*?)(\n?<!--/table-->)", re.S)
 VALUE_RE = re.compile(r"(<!--v ([^>]*?)-->)(.*?)(<!--/v-->)", re.S)
 
 
@@ -484,7 +485,8 @@ def render(text, problems, where):
         new = TABLES[name]() if name in TABLES else f"(unknown table {name})"
         if new != m.group(3):
             problems.append(f"{where}: table {name} differs from the JSON")
-        return m.group(1) + new + m.group(4)
+        end = m.group(4) if m.group(4).startswith("\n") else "\n" + m.group(4)
+        return m.group(1) + new + end
 
     def v(m):
         try:
