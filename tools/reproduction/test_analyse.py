@@ -8,7 +8,8 @@
 2. the same with one seed's large-band A altered in the copy must NOT agree (the comparison has power);
 3. `sheardem anisotropy` (SHEARDEM_BIN, else build/openmp/bin/sheardem) refitting a committed file's
    float32 mean map gives its stored bands to 1e-3;
-4. tools/reproduction/tables.py --check: every generated number and table in README and docs equals
+4. tables.py fills an empty table marker in place (the text before the next table survives);
+5. tools/reproduction/tables.py --check: every generated number and table in README and docs equals
    the JSON.
 Prints "N passed, M failed".
 """
@@ -97,6 +98,13 @@ def main():
         ok = all(abs(bands[b]["A"] - stored[b]) < 1e-3 for b in bands)
     check("sheardem anisotropy refits a committed file's map to its stored bands (1e-3)", ok,
           fit.stderr[-500:] if fit.returncode else f"{bands} vs {stored}")
+    # a new, empty table marker must be filled in place, not swallow the text up to the next table's end
+    sys.path.insert(0, HERE)
+    import tables as tb
+    text = ("a\n<!--table:fig2-->\n<!--/table-->\nkept text\n<!--table:fig2-->\n(old)\n<!--/table-->\nend\n")
+    out = tb.render(text, [], "<test>")
+    check("tables.py fills an empty table marker in place (text between tables survives)",
+          "kept text" in out and out.count("<!--table:fig2-->") == 2 and out.endswith("<!--/table-->\nend\n"), out[-300:])
     r = subprocess.run([PY, os.path.join(HERE, "tables.py"), "--check"], capture_output=True, text=True)
     check("README and docs numbers equal the JSON (tables.py --check)", r.returncode == 0, r.stdout[-2000:])
     print(f"{passed} passed, {failed} failed")
