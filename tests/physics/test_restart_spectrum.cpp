@@ -217,11 +217,12 @@ TEST(RestartSpectrum, KilledWithSigkillThenRestartedEqualsUnbrokenRun) {
   ASSERT_FALSE(fs::exists(split + "/run.complete"));
   const io::Checkpoint c = io::read_checkpoint(split + "/checkpoint.h5");
   ASSERT_LT(c.step, 6000);
-  // at most one interval lost: spectrum.h5 on disk has the checkpoint's samples
-  // (one interval less if the kill fell between writing checkpoint.h5 and spectrum.h5)
+  // at most one interval lost: spectrum.h5 on disk has the checkpoint's samples (one interval more
+  // if the kill fell between writing spectrum.h5 and checkpoint.h5: the spectrum is written first,
+  // stages/run.cpp write_checkpoint, and the restart rewrites it from the checkpoint)
   const std::int64_t at_kill = fs::exists(split + "/spectrum.h5") ? n_samples(split + "/spectrum.h5") : 0;
   const std::int64_t in_checkpoint = c.step / 30;
-  EXPECT_TRUE(at_kill == in_checkpoint || at_kill == in_checkpoint - 5) << at_kill << " vs " << in_checkpoint;
+  EXPECT_TRUE(at_kill == in_checkpoint || at_kill == in_checkpoint + 5) << at_kill << " vs " << in_checkpoint;
   const int r = wait_status(spawn(args(split, true), base + "/restart.log"));
   ASSERT_TRUE(WIFEXITED(r) && WEXITSTATUS(r) == 0) << slurp(base + "/restart.log");
   EXPECT_NE(slurp(base + "/restart.log").find(fmt::format("in-situ spectrum at {} samples", in_checkpoint)),
