@@ -6,6 +6,7 @@ Two stages, so that every JSON is re-derivable from committed files alone:
     /usr/bin/python3 tools/reproduction/analyse.py reduce [--out-root out/reproduction] [--data-dir D]
     /usr/bin/python3 tools/reproduction/analyse.py build  [--data-dir D] [--json-dir docs/reproduction]
     /usr/bin/python3 tools/reproduction/analyse.py        # both
+    /usr/bin/python3 tools/reproduction/analyse.py repack FILE...  # a compact file into the current layout, in place
 
 reduce (needs the runs and the binary): for every finished run of inputs/reproduction/*.toml (folders
 <out-root>/<deck>/<point>/seed<k>/ with run.complete and snapshot_*.h5) it runs `sheardem spectrum` on
@@ -16,9 +17,15 @@ claims of tools/reproduction/claims.py (exponent, tilt, decorrelation, T trend, 
 time-series means (T, p, sigma_xy, mu, Z over 1 <= strain <= 2, 10 block means), and writes one
 compact HDF5 per run, D/<deck>/<point>/seed<k>.h5 (default D = docs/reproduction/data):
     every dataset of the spectrum file but /blocks, the maps as float32; /blocks/E: the block means
-    merged to <= 20 blocks, cropped to |n| <= 1.6 / dk on the half plane a >= 0, float32 (the jackknife
-    inputs of the large and meso bands); /halves/<lo>-<hi>/bands/<name>/{A,A_se}; /structure: S(k)
-    shells, per-shell A and bands; attributes run (JSON: deck values), observables (JSON), claims (JSON).
+    merged to <= 20 blocks, cropped to rows a = 0 .. n_crop, columns b = -n_crop .. n_crop (the half
+    plane), n_crop = the last shell of the large and meso bands (every bin of their shells: the jackknife
+    inputs of those bands), float32; /halves/<lo>-<hi>/bands/<name>/{A,A_se}; /structure: S(k) shells,
+    per-shell A and bands; attributes run (JSON: deck values), observables (JSON), claims (JSON).
+    Storage (h5_create, put): datasets of >= 4096 values (the maps, blocks/E) shuffle + gzip 9 in one
+    chunk per map / per block, smaller ones contiguous; HDF5 1.8 format (its groups take ~30 kB less
+    metadata than the 1.6 one), no object times (the same values give the same bytes). So a file stays
+    < 2 MiB (MAX_FILE_BYTES, test_analyse) at N 131072 (grid 398: 1.88 MB). `repack` rewrites a file
+    written before this layout (crop 1.6 / dk, gzip 4) into it: the same values, every attribute kept.
 build (committed files only): reads D and writes
     fig1.json (the N series), fig2.json (the 3 x 3 grid at N 16384), fig2_N131072.json (the grid at the paper's
     N 131072: fig2_N131072_{low,high} and paper_N131072), dt_paper_rate.json (dt 4e-3 against
@@ -52,11 +59,13 @@ sys.path.insert(0, HERE)
 import claims as cl  # noqa: E402
 
 K_MAX = 3.2          # as the decks' [spectrum] k_max
-K_CROP = 1.6         # jackknife inputs kept below this |n| dk (large and meso bands)
+CROP_BANDS = ("large", "meso")  # blocks/E keeps every bin of these bands' shells (their jackknife inputs)
 MAX_BLOCKS = 20    # >= the jackknife's 10 groups; keeps docs/reproduction/data under 20 MB
 BANDS = ("box", "large", "meso", "grain")
 A_K_MAX = 1.0        # A(k) reported per shell below this k d_m
 DATA = os.path.join(ROOT, "docs", "reproduction", "data")
+MAX_FILE_BYTES = 2 * 1024 ** 2  # every committed compact file is smaller (test_analyse)
+COMPRESS_MIN = 4096  # values; below, a dataset is contiguous (a chunk index costs more than gzip saves)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -93,6 +102,59 @@ def merged_blocks(E, count, max_blocks):
     return E, count
 
 
+def h5_create(path):
+    """A compact file, open for writing: HDF5 1.8 format, no object times in its headers."""
+    fapl = h5py.h5p.create(h5py.h5p.FILE_ACCESS)
+    fapl.set_libver_bounds(h5py.h5f.LIBVER_V18, h5py.h5f.LIBVER_V18)
+    fcpl = h5py.h5p.create(h5py.h5p.FILE_CREATE)
+    fcpl.set_obj_track_times(False)
+    return h5py.File(h5py.h5f.create(os.fsencode(path), h5py.h5f.ACC_TRUNC, fcpl=fcpl, fapl=fapl))
+
+
+def group(parent, name):
+    """parent[name], created (with its missing parents) without object times."""
+    g = parent
+    for part in name.strip("/").split("/"):
+        if part not in g:
+            gcpl = h5py.h5p.create(h5py.h5p.GROUP_CREATE)
+            gcpl.set_obj_track_times(False)
+            h5py.h5g.create(g.id, part.encode(), gcpl=gcpl)
+        g = g[part]
+    return g
+
+
+def put(dst, name, data, dtype=None):
+    """A dataset of a compact file: >= COMPRESS_MIN values shuffle + gzip 9, one chunk per map (per
+    block for a 3-d array), else contiguous; no object times."""
+    data = np.asarray(data) if dtype is None else np.asarray(data, dtype=dtype)
+    kw = {}
+    if data.ndim >= 1 and data.size >= COMPRESS_MIN:
+        kw = dict(compression="gzip", compression_opts=9, shuffle=True,
+                  chunks=(1,) + data.shape[1:] if data.ndim >= 3 else data.shape)
+    parent, _, leaf = name.strip("/").rpartition("/")
+    return (group(dst, parent) if parent else dst).create_dataset(leaf, data=data, track_times=False, **kw)
+
+
+def copy_attrs(src, dst, override=None):
+    """Every attribute of src onto dst, with its HDF5 type (override: {name: new value})."""
+    for k in src.attrs:
+        dst.attrs.create(k, (override or {}).get(k, src.attrs[k]), dtype=src.attrs.get_id(k).dtype)
+
+
+def n_crop_of(bands, grid):
+    """The crop of /blocks/E: the last shell of CROP_BANDS (bands: the file's /anisotropy/bands). A bin
+    (a, b) of shell j has round(|n|) = j, n = (a, b + delta), |delta| <= 1/2, so |a| <= j and |b| <= j:
+    rows a = 0 .. n_crop and columns b = -n_crop .. n_crop hold every bin of those shells."""
+    last = max(int(bands[b].attrs["shell_last"]) for b in CROP_BANDS)
+    return max(1, min(grid // 2 - 1, last))
+
+
+def blocks_note(nc):
+    return (f"block means of the map, merged to <= {MAX_BLOCKS} blocks, cropped to rows a = 0 .. n_crop and "
+            f"columns b = -n_crop .. n_crop, n_crop = {nc}, the last shell of the {' and '.join(CROP_BANDS)} bands "
+            "(every bin of their shells): the jackknife inputs of those bands")
+
+
 def copy_spectrum(src, dst, prefix=""):
     """Every dataset of a spectrum file but /blocks into dst (maps as float32), with attributes."""
     def visit(name, obj):
@@ -102,51 +164,123 @@ def copy_spectrum(src, dst, prefix=""):
             data = obj[()]
             if name.startswith("map/") and data.dtype == np.float64:
                 data = data.astype(np.float32)
-            d = dst.create_dataset(prefix + name, data=data, **({"compression": "gzip"} if np.ndim(data) >= 1 and
-                                                                np.size(data) > 64 else {}))
+            d = put(dst, prefix + name, data)
         else:
-            d = dst.require_group(prefix + name)
-        for k, v in obj.attrs.items():
-            d.attrs[k] = v
+            d = group(dst, prefix + name)
+        copy_attrs(obj, d)
     src.visititems(visit)
-    for k, v in src.attrs.items():
-        (dst[prefix] if prefix else dst).attrs[k] = v
+    copy_attrs(src, dst[prefix] if prefix else dst)
 
 
 def write_compact(path, run, spec, halves, sk, info, observables, claims_out):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     tmp = path + ".tmp"
-    with h5py.File(spec, "r") as s, h5py.File(tmp, "w") as f:
+    with h5py.File(spec, "r") as s, h5_create(tmp) as f:
         copy_spectrum(s, f)
         G = int(s.attrs["grid"])
         K = G // 2
-        dk = 2 * math.pi / float(s.attrs["box_length"])
-        nc = min(K - 1, int(math.ceil(K_CROP / dk)))
+        nc = n_crop_of(s["anisotropy/bands"], G)
         E, count = merged_blocks(s["blocks/E"][()], s["blocks/count"][()], MAX_BLOCKS)
         E = E.reshape(len(count), G, G)[:, K:K + nc + 1, K - nc:K + nc + 1]  # a = 0..nc, b = -nc..nc
-        g = f.create_group("blocks")
-        g.create_dataset("E", data=E.astype(np.float32), compression="gzip")
-        g.create_dataset("count", data=count)
+        g = group(f, "blocks")
+        put(g, "E", E, np.float32)
+        put(g, "count", count)
         g.attrs["rows"] = "a = 0 .. n_crop (half plane; E(-a, -b) = E(a, b))"
         g.attrs["columns"] = "b = -n_crop .. n_crop"
         g.attrs["n_crop"] = nc
-        g.attrs["note"] = (f"block means of the map, merged to <= {MAX_BLOCKS} blocks, cropped to |n| dk <= "
-                           f"{K_CROP}: the jackknife inputs of the large and meso bands")
+        g.attrs["note"] = blocks_note(nc)
         for (lo, hi), hp in halves:
             with h5py.File(hp, "r") as h:
                 for b in BANDS:
                     for k in ("A", "A_se"):
-                        f.create_dataset(f"halves/{lo}-{hi}/bands/{b}/{k}", data=h[f"anisotropy/bands/{b}/{k}"][()])
+                        put(f, f"halves/{lo}-{hi}/bands/{b}/{k}", h[f"anisotropy/bands/{b}/{k}"][()])
         with h5py.File(sk, "r") as h:
             for name in ("shells/k", "shells/E", "shells/E_se", "anisotropy/A", "anisotropy/A_se"):
-                f.create_dataset(f"structure/{name}", data=h[name][()])
+                put(f, f"structure/{name}", h[name][()])
             for b in BANDS:
                 for k in ("A", "A_se", "systematic"):
-                    f.create_dataset(f"structure/anisotropy/bands/{b}/{k}", data=h[f"anisotropy/bands/{b}/{k}"][()])
+                    put(f, f"structure/anisotropy/bands/{b}/{k}", h[f"anisotropy/bands/{b}/{k}"][()])
         f.attrs["run"] = json.dumps(dict(info, run=os.path.relpath(run, ROOT)))
         f.attrs["observables"] = json.dumps(observables)
         f.attrs["claims"] = json.dumps(claims_out, default=float)
     os.replace(tmp, path)
+
+
+def _blocks_view(f, nc):
+    """blocks/E of an open compact file cut to the crop nc (<= the file's)."""
+    c = int(f["blocks"].attrs["n_crop"])
+    return f["blocks/E"][:, :nc + 1, c - nc:c + nc + 1]
+
+
+def _same(x, y):
+    """Equal values, bit for bit for numbers (NaN included)."""
+    x, y = np.asarray(x), np.asarray(y)
+    if x.dtype.kind in "biufc":
+        return x.dtype == y.dtype and x.shape == y.shape and x.tobytes() == y.tobytes()
+    return x.shape == y.shape and bool(np.all(x == y))
+
+
+def repack(path):
+    """Rewrites a compact file in place in the current layout (write_compact's): blocks/E cut to
+    n_crop_of (never widened), every dataset stored by put, every attribute kept with its type (the
+    blocks' n_crop and note updated). Every value is checked bit for bit against the old file before it
+    is replaced. Returns (bytes before, bytes after)."""
+    tmp = path + ".tmp"
+    try:
+        nc = _repack_to(path, tmp)
+        _check_repack(path, tmp, nc)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+    before = os.path.getsize(path)
+    os.replace(tmp, path)
+    return before, os.path.getsize(path)
+
+
+def _repack_to(path, tmp):
+    with h5py.File(path, "r") as s, h5_create(tmp) as d:
+        old = int(s["blocks"].attrs["n_crop"])
+        nc = min(old, n_crop_of(s["anisotropy/bands"], int(s.attrs["grid"])))
+
+        def visit(name, o):
+            if isinstance(o, h5py.Dataset):
+                copy_attrs(o, put(d, name, _blocks_view(s, nc) if name == "blocks/E" else o[()], o.dtype))
+            else:
+                copy_attrs(o, group(d, name),
+                           {"n_crop": nc, "note": blocks_note(nc)} if name == "blocks" and nc != old else None)
+        s.visititems(visit)
+        copy_attrs(s, d)
+    return nc
+
+
+def _need(ok, path, what):
+    if not ok:
+        raise ValueError(f"repack {path}: {what} differs; the file is left as it was")
+
+
+def _check_repack(path, tmp, nc):
+    """Every object, value and attribute of tmp as in path (blocks/E cut to nc)."""
+    with h5py.File(path, "r") as s, h5py.File(tmp, "r") as d:
+        old = int(s["blocks"].attrs["n_crop"])
+        names = []
+        s.visit(names.append)
+        other = []
+        d.visit(other.append)
+        _need(sorted(names) == sorted(other), path, f"the objects ({set(names) ^ set(other)})")
+        for name in names + [""]:
+            a, b = (s[name], d[name]) if name else (s, d)
+            if isinstance(a, h5py.Dataset):
+                x = _blocks_view(s, nc) if name == "blocks/E" else a[()]
+                y = b[()]
+                _need(x.dtype == y.dtype and _same(x, y), path, name)
+            for k in a.attrs:
+                if name == "blocks" and k in ("n_crop", "note") and nc != old:
+                    continue
+                ia, ib = a.attrs.get_id(k), b.attrs.get_id(k)
+                _need(ia.dtype == ib.dtype and ia.shape == ib.shape, path, f"the type of {name}/@{k}")
+                _need(_same(a.attrs[k], b.attrs[k]), path, f"{name}/@{k}")
+            _need(set(a.attrs) == set(b.attrs), path, f"the attribute names of {name or '/'}")
 
 
 def observables_of(run):
@@ -370,13 +504,19 @@ def build(data_dir, json_dir):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("stage", nargs="?", choices=("reduce", "build", "all"), default="all")
+    p.add_argument("stage", nargs="?", choices=("reduce", "build", "all", "repack"), default="all")
+    p.add_argument("files", nargs="*", help="repack: the compact files to rewrite in place")
     p.add_argument("--out-root", default=os.path.join(ROOT, "out", "reproduction"))
     p.add_argument("--data-dir", default=DATA)
     p.add_argument("--json-dir", default=os.path.join(ROOT, "docs", "reproduction"))
     p.add_argument("--sheardem", default=os.environ.get("SHEARDEM_BIN",
                                                          os.path.join(ROOT, "build", "openmp", "bin", "sheardem")))
     a = p.parse_args()
+    if a.stage == "repack":
+        for path in a.files:
+            before, after = repack(path)
+            print(f"repacked {os.path.relpath(path, ROOT)}: {before} -> {after} bytes")
+        return
     if a.stage in ("reduce", "all"):
         reduce(a.out_root, a.data_dir, a.sheardem)
     if a.stage in ("build", "all"):

@@ -10,7 +10,13 @@
    float32 mean map gives its stored bands to 1e-3;
 4. tables.py fills an empty table marker in place (the text before the next table survives);
 5. tools/reproduction/tables.py --check: every generated number and table in README and docs equals
-   the JSON.
+   the JSON;
+6. every committed reduced file is < 2 MiB (analyse.MAX_FILE_BYTES), and its /blocks/E crop holds every
+   bin of the large and meso bands' shells (n_crop >= their last shell; shape (blocks, n_crop + 1,
+   2 n_crop + 1));
+7. `analyse.py repack` on a copy of the largest committed file (N 131072) and of the largest-grid one
+   gives the current layout (shuffle + gzip 9, crop at the meso band's last shell) under 1.9 MB with the
+   same JSON numbers, and a second repack changes nothing.
 Prints "N passed, M failed".
 """
 import glob
@@ -107,6 +113,40 @@ def main():
           "kept text" in out and out.count("<!--table:fig2-->") == 2 and out.endswith("<!--/table-->\nend\n"), out[-300:])
     r = subprocess.run([PY, os.path.join(HERE, "tables.py"), "--check"], capture_output=True, text=True)
     check("README and docs numbers equal the JSON (tables.py --check)", r.returncode == 0, r.stdout[-2000:])
+    import analyse as an
+    files = sorted(glob.glob(os.path.join(an.DATA, "*", "*", "seed*.h5")))
+    big = [(os.path.getsize(p), os.path.relpath(p, ROOT)) for p in files if os.path.getsize(p) >= an.MAX_FILE_BYTES]
+    check(f"every committed reduced file is < 2 MiB ({len(files)} files)", files and not big, str(big))
+    bad = []
+    for p in files:
+        with h5py.File(p, "r") as f:
+            nc = int(f["blocks"].attrs["n_crop"])
+            need = max(int(f[f"anisotropy/bands/{b}"].attrs["shell_last"]) for b in an.CROP_BANDS)
+            if nc < need or f["blocks/E"].shape[1:] != (nc + 1, 2 * nc + 1):
+                bad.append((os.path.relpath(p, ROOT), nc, need, f["blocks/E"].shape))
+    check("every file's blocks/E crop holds the large and meso bands' shells", not bad, str(bad))
+    grid = lambda p: int(h5py.File(p, "r").attrs["grid"])  # noqa: E731
+    picks = {max(files, key=os.path.getsize), max(files, key=lambda p: (grid(p), os.path.getsize(p)))}
+    with tempfile.TemporaryDirectory() as tmp:
+        for p in sorted(picks):
+            q = os.path.join(tmp, os.path.basename(p))
+            shutil.copy(p, q)
+            an.repack(q)
+            size = os.path.getsize(q)
+            with open(q, "rb") as fh:
+                first = fh.read()
+            an.repack(q)
+            with open(q, "rb") as fh:
+                again = fh.read()
+            a, b = an.read_compact(p), an.read_compact(q)
+            a.pop("data"), b.pop("data")
+            with h5py.File(q, "r") as f:
+                nc = int(f["blocks"].attrs["n_crop"])
+                meso = int(f["anisotropy/bands/meso"].attrs["shell_last"])
+            check(f"repack of {os.path.relpath(p, an.DATA)} (grid {grid(p)}): {os.path.getsize(p)} -> {size} bytes "
+                  f"(< 1.9 MB), same numbers, n_crop = the meso band's last shell, stable",
+                  size < 1.9e6 and same(a, b) and nc == meso and first == again,
+                  f"size {size}, same {same(a, b)}, n_crop {nc} meso {meso}, stable {first == again}")
     print(f"{passed} passed, {failed} failed")
     sys.exit(1 if failed else 0)
 
