@@ -109,12 +109,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       path,
       [&](H5File& f) {
         write_format_attrs(f, kCheckpointFormat, kCheckpointFormatVersion);
-        f.write_attr("/", "step", c.step);
-        f.write_attr("/", "time", c.time);
-        f.write_attr("/", "strain", c.strain);
-        f.write_attr("/", "lees_edwards_offset", c.le_offset);
-        f.write_attr("/", "box_length", c.box_length);
-        f.write_attr("/", "n_particles", static_cast<std::int64_t>(c.size()));
+        write_frame(f, c, c.size());
         f.write_attr("/", "n_contacts", static_cast<std::int64_t>(c.contacts()));
         f.write_attr("/", deck::kResolvedDeckAttr, c.deck);
         f.write_1d("/rng_state", c.rng_state);
@@ -146,18 +141,11 @@ Checkpoint read_checkpoint_file(const std::string& path) {
   H5File f = H5File::open_read(path);
   Checkpoint c;
   c.format_version = check_format(f, kCheckpointFormat, kCheckpointFormatVersion);
-  c.step = f.read_attr<std::int64_t>("/", "step");
-  c.time = f.read_attr<double>("/", "time");
-  c.strain = f.read_attr<double>("/", "strain");
-  c.le_offset = f.read_attr<double>("/", "lees_edwards_offset");
-  c.box_length = f.read_attr<double>("/", "box_length");
+  const std::size_t n = read_frame(f, c);
   c.deck = f.read_string_attr("/", deck::kResolvedDeckAttr);
-  const auto n_attr = f.read_attr<std::int64_t>("/", "n_particles");
   const auto m_attr = f.read_attr<std::int64_t>("/", "n_contacts");
-  if (n_attr < 0 || m_attr < 0)
-    hdf5_fail(path, "/",
-              fmt::format("negative n_particles ({}) or n_contacts ({})", n_attr, m_attr));
-  const auto n = static_cast<std::size_t>(n_attr), m = static_cast<std::size_t>(m_attr);
+  if (m_attr < 0) hdf5_fail(path, "/@n_contacts", fmt::format("negative ({})", m_attr));
+  const auto m = static_cast<std::size_t>(m_attr);
   c.rng_state = f.read_1d<std::uint64_t>("/rng_state");
   for_each_checkpoint_field([&](auto fd) {
     using F = decltype(fd);

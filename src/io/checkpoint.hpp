@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/frame.hpp"
 #include "system/fields.hpp"
 
 namespace sheardem::io {
@@ -24,9 +25,7 @@ inline constexpr const char* kCheckpointScalars[] = {"shear_work", "diss_normal"
 // these packings; the restart sizes its history rows by the largest count).
 inline constexpr std::size_t kMaxSpringsPerParticle = 64;
 
-struct Checkpoint {
-  std::int64_t step = 0;
-  double time = 0, strain = 0, le_offset = 0, box_length = 0;
+struct Checkpoint : Frame {  // the header: step, time, strain, le_offset, box_length (frame.hpp)
   std::vector<std::uint64_t> rng_state;  // the generator's words (xoshiro256: 4), any length
   // Per particle, all of length N = id.size() (times the components), in the simulator's
   // current order: the fields the table (system/fields.hpp) marks checkpointed, by their member

@@ -10,22 +10,28 @@
 #include <vector>
 
 #include "io/file_check.hpp"
+#include "io/frame.hpp"
 
 namespace sheardem::io {
 
 // Largest step a double counts exactly (2^53): beyond it the strain cannot be step * dgamma.
 inline constexpr double kMaxStep = 9007199254740992.0;
 
-template <class Frame, class Name>
-void check_frame(const FileCheck& k, const Frame& s, Name&& name) {
-  k.in_range("/@step", double(s.step), 0, kMaxStep);
-  k.in_range("/@time", s.time, 0, 1e300);
-  k.finite("/@strain", s.strain);
-  k.positive("/@box_length", s.box_length);
-  const double L = s.box_length, n = double(s.size());
+inline void check_frame_header(const FileCheck& k, const Frame& h) {
+  k.in_range("/@step", double(h.step), 0, kMaxStep);
+  k.in_range("/@time", h.time, 0, 1e300);
+  k.finite("/@strain", h.strain);
+  k.positive("/@box_length", h.box_length);
   // [0, L): the box keeps the offset and the positions there (system/box.hpp)
-  if (!(s.le_offset >= 0 && s.le_offset < L))
-    k.fail_value("/@lees_edwards_offset", s.le_offset, fmt::format("0 <= offset < L = {}", L));
+  if (!(h.le_offset >= 0 && h.le_offset < h.box_length))
+    k.fail_value("/@lees_edwards_offset", h.le_offset, fmt::format("0 <= offset < L = {}", h.box_length));
+}
+
+// The header, then the fields; File is a Snapshot or a Checkpoint.
+template <class File, class Name>
+void check_frame(const FileCheck& k, const File& s, Name&& name) {
+  check_frame_header(k, s);
+  const double L = s.box_length, n = double(s.size());
   if (s.size() == 0) k.fail("/@n_particles", "0 particles (allowed: 1 or more)");
   std::vector<char> seen(s.size(), 0);
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -170,12 +170,7 @@ void write_snapshot(const std::string& path, const Snapshot& s) {
   });
   write_hdf5_atomically(path, [&](H5File& f) {
     write_format_attrs(f, kSnapshotFormat, kSnapshotFormatVersion);
-    f.write_attr("/", "step", s.step);
-    f.write_attr("/", "time", s.time);
-    f.write_attr("/", "strain", s.strain);
-    f.write_attr("/", "lees_edwards_offset", s.le_offset);
-    f.write_attr("/", "box_length", s.box_length);
-    f.write_attr("/", "n_particles", static_cast<std::int64_t>(n));
+    write_frame(f, s, n);
     f.write_attr("/", deck::kResolvedDeckAttr, s.deck);
     // column fields fill `xyz`, written when the next field names another dataset
     const std::string p = std::string(kParticles) + "/";
@@ -222,15 +217,8 @@ Snapshot read_snapshot(const std::string& path) {
   H5File f = H5File::open_read(path);
   check_format(f, kSnapshotFormat, kSnapshotFormatVersion);
   Snapshot s;
-  s.step = f.read_attr<std::int64_t>("/", "step");
-  s.time = f.read_attr<double>("/", "time");
-  s.strain = f.read_attr<double>("/", "strain");
-  s.le_offset = f.read_attr<double>("/", "lees_edwards_offset");
-  s.box_length = f.read_attr<double>("/", "box_length");
+  const std::size_t n = read_frame(f, s);
   s.deck = f.read_string_attr("/", deck::kResolvedDeckAttr);
-  const auto n_attr = f.read_attr<std::int64_t>("/", "n_particles");
-  if (n_attr < 0) hdf5_fail(path, "/@n_particles", fmt::format("negative ({})", n_attr));
-  const auto n = static_cast<std::size_t>(n_attr);
   const std::string p = std::string(kParticles) + "/";
   std::map<std::string, std::vector<double>> columns;  // (n, 3) datasets, read once
   for_each_snapshot_field([&](auto fd) {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/frame.hpp"
 #include "system/fields.hpp"
 
 namespace sheardem::io {
@@ -16,12 +17,7 @@ namespace sheardem::io {
 inline constexpr const char* kSnapshotFormat = "sheardem-snapshot";
 inline constexpr std::int64_t kSnapshotFormatVersion = 1;
 
-struct Snapshot {
-  std::int64_t step = 0;
-  double time = 0;        // t_m
-  double strain = 0;      // accumulated shear strain gammadot * t
-  double le_offset = 0;   // Lees-Edwards image offset in x, in [0, box_length)
-  double box_length = 0;  // L, d_m
+struct Snapshot : Frame {  // the header: step, time, strain, le_offset, box_length (frame.hpp)
   // Per particle, of length N = id.size(): the fields the table (system/fields.hpp) marks
   // snapshot, by their member names (id, species, diameter, x, y, vx, vy, omega; vx, vy the
   // nonaffine velocity v - gammadot * y * e_x, omega the spin).

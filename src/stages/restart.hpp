@@ -46,15 +46,23 @@ void from_vector(const std::vector<T>& in, const V& v) {  // v: a host View of t
   }
 }
 
+// The clock and the box of the simulation's current state: the header of both files.
+template <class ExecSpace>
+io::Frame frame_of(Simulation<ExecSpace>& sim) {
+  io::Frame h;
+  h.step = sim.step_count();
+  h.time = sim.time();
+  h.strain = sim.strain();
+  h.le_offset = sim.box().offset;
+  h.box_length = sim.box().L;
+  return h;
+}
+
 template <class ExecSpace>
 io::Snapshot make_snapshot(Simulation<ExecSpace>& sim, const std::string& deck) {
   const auto& s = sim.system();
   io::Snapshot snap;
-  snap.step = sim.step_count();
-  snap.time = sim.time();
-  snap.strain = sim.strain();
-  snap.le_offset = sim.box().offset;
-  snap.box_length = sim.box().L;
+  static_cast<io::Frame&>(snap) = frame_of(sim);
   for_each_field([&](auto f) {
     using F = decltype(f);
     if constexpr (F::snapshot) to_vector(F::of(s), F::of(snap));
@@ -67,11 +75,7 @@ template <class ExecSpace>
 io::Checkpoint make_checkpoint(Simulation<ExecSpace>& sim, const std::string& deck) {
   auto& s = sim.system();
   io::Checkpoint c;
-  c.step = sim.step_count();
-  c.time = sim.time();
-  c.strain = sim.strain();
-  c.le_offset = sim.box().offset;
-  c.box_length = sim.box().L;
+  static_cast<io::Frame&>(c) = frame_of(sim);
   for_each_field([&](auto f) {
     using F = decltype(f);
     if constexpr (F::checkpointed) to_vector(F::of(s), F::of(c));
