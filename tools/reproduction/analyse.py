@@ -60,7 +60,7 @@ import claims as cl  # noqa: E402
 
 K_MAX = 3.2          # as the decks' [spectrum] k_max
 CROP_BANDS = ("large", "meso")  # blocks/E keeps every bin of these bands' shells (their jackknife inputs)
-MAX_BLOCKS = 20    # >= the jackknife's 10 groups; keeps docs/reproduction/data under 20 MB
+MAX_BLOCKS = 20    # >= the jackknife's 10 groups
 BANDS = ("box", "large", "meso", "grain")
 A_K_MAX = 1.0        # A(k) reported per shell below this k d_m
 DATA = os.path.join(ROOT, "docs", "reproduction", "data")
