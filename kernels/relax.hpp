@@ -1,6 +1,7 @@
 // Kernels of the initial relaxation: largest overlap, and one capped steepest-descent move.
 #pragma once
 #include "kernels/neighbor_list.hpp"
+#include "system/pair.hpp"
 
 namespace sheardem {
 
@@ -18,9 +19,8 @@ double max_overlap(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& 
       KOKKOS_LAMBDA(const int i, double& m) {
         for (int k = 0; k < ncount(i); ++k) {
           const int j = nb(i, k);
-          double dx = x(i) - x(j), dy = y(i) - y(j);
-          b.minimum_image(dx, dy);
-          const double xi = 0.5 * (d(i) + d(j)) - kmath::sqrt(dx * dx + dy * dy);
+          const PairSeparation r = pair_separation(b, x(i), y(i), x(j), y(j));
+          const double xi = contact_distance(d(i), d(j)) - kmath::sqrt(r.r2());
           if (xi > m) m = xi;
         }
       },
