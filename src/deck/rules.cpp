@@ -1,8 +1,6 @@
 // The rules between keys of [system], [contact], [shear], [run], [output] and [spectrum], and
 // the checks of the derived tables ([theory]: rules_theory.cpp). Each failure names the key to
 // blame, its value and what is allowed, like the range checks of the key tables.
-#include "core/constants.hpp"
-#include "spectrum/grid.hpp"
 #include "deck/rules.hpp"
 
 #include <fmt/format.h>
@@ -12,6 +10,8 @@
 #include <cstdint>
 #include <tuple>
 
+#include "core/constants.hpp"
+#include "core/spectrum_grid.hpp"
 #include "deck/deck.hpp"
 #include "physics/packing.hpp"
 #include "physics/spring_dashpot.hpp"

@@ -6,8 +6,8 @@
 #include <stdexcept>
 
 #include "core/constants.hpp"
+#include "core/spectrum_grid.hpp"
 #include "io/file_check.hpp"
-#include "spectrum/grid.hpp"
 #include "spectrum/input.hpp"
 
 namespace sheardem::spectrum {

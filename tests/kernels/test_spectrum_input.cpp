@@ -9,9 +9,9 @@
 #include <random>
 #include <string>
 
+#include "core/spectrum_grid.hpp"
 #include "deck/deck.hpp"
 #include "spectrum/from_files.hpp"
-#include "spectrum/grid.hpp"
 #include "spectrum/input.hpp"
 #include "spectrum/spectrum.hpp"
 

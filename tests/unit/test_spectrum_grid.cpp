@@ -1,4 +1,4 @@
-// The one k_max -> grid rule (src/spectrum/grid.hpp) and its callers: the deck's [spectrum] k_max
+// The one k_max -> grid rule (src/core/spectrum_grid.hpp) and its callers: the deck's [spectrum] k_max
 // (here) and `sheardem spectrum --k-max` (tests/kernels/test_spectrum_input.cpp, FromFiles...).
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "core/spectrum_grid.hpp"
 #include "deck/deck.hpp"
-#include "spectrum/grid.hpp"
 
 namespace sheardem::spectrum {
 namespace {
