@@ -1,8 +1,8 @@
 // Sweeps past one machine (docs/scale-out.md), end to end with the real executable:
 //   - `mpirun -np 3 sheardem sweep`: every run complete, two worker ranks used (/runs/rank), the
 //     ensembles bitwise equal to the local sweep's;
-//   - a worker killed by the test hook (SHEARDEM_SWEEP_TEST_DIE) under --enable-recovery: its run
-//     is re-queued and resumed on the other rank, the ensembles still bitwise equal;
+//   - a worker killed midway (SIGKILL, sent by the test: KillRunHolder) under --enable-recovery: its
+//     run is re-queued and resumed on the other rank, the ensembles still bitwise equal;
 //   - the same kill without --enable-recovery: mpirun stops the job, rank 0 names the runs in
 //     flight, and a second mpirun resumes and completes them (bitwise again);
 //   - the Slurm workflow: --emit-slurm writes an array script whose tasks (run here by setting
@@ -10,15 +10,19 @@
 //     names the missing run; --run out of range is bad input.
 // The MPI cases need a build with MPI (CI: SHEARDEM_REQUIRE_ALL) and skip otherwise.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/hdf5_file.hpp"
@@ -93,6 +97,57 @@ class SweepScaleOut : public ::testing::Test {
   fs::path dir_;
 };
 
+// The fault, injected from outside as the machine would inject it: SIGKILL to the process that
+// runs `run_dir` (the worker rank holding its <run_dir>/.run.lock open, sweep/run_folder.cpp),
+// `delay` seconds after it is first seen there, once. The product has no hook for it: the binary
+// under test is the one shipped.
+class KillRunHolder {
+ public:
+  KillRunHolder(const fs::path& run_dir, double delay) : thread_([this, lock = run_dir / ".run.lock", delay] {
+    while (!done_) {
+      if (const pid_t pid = holder(lock); pid > 0) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+        ::kill(pid, SIGKILL);
+        killed_ = pid;
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }) {}
+  ~KillRunHolder() { stop(); }
+  KillRunHolder(const KillRunHolder&) = delete;
+  KillRunHolder& operator=(const KillRunHolder&) = delete;
+  // Stops watching; the process killed (0: none held the lock while watched).
+  pid_t stop() {
+    done_ = true;
+    if (thread_.joinable()) thread_.join();
+    return killed_;
+  }
+
+ private:
+  // The process with `lock` open (its /proc/<pid>/fd), 0 when none.
+  static pid_t holder(const fs::path& lock) {
+    std::error_code ec;
+    if (!fs::exists(lock, ec)) return 0;
+    const fs::path target = fs::canonical(lock, ec);
+    if (ec) return 0;
+    for (const auto& proc : fs::directory_iterator("/proc", ec)) {
+      const std::string name = proc.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::error_code fd_ec;
+      for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec)) {
+        std::error_code link_ec;
+        if (fs::read_symlink(fd.path(), link_ec) == target) return pid_t(std::stol(name));
+      }
+    }
+    return 0;
+  }
+
+  std::atomic<bool> done_{false};
+  std::atomic<pid_t> killed_{0};
+  std::thread thread_;  // last: it reads the members above
+};
+
 std::vector<std::int64_t> ranks_of(const fs::path& out) {
   const H5File f = H5File::open_read((out / "sweep.h5").string());
   return f.read_1d<std::int64_t>("/runs/rank", 4);
@@ -132,10 +187,10 @@ TEST_F(SweepScaleOut, KilledWorkerHasItsRunRequeued) {
   const fs::path ref = reference(), out = dir_ / "killed";
   // (0.15 s: well inside the run, which takes 0.5 - 1.1 s on 2 cores; at 0.4 s a fast run had
   // sometimes finished, and the kill then hit the rank's next run)
-  const Result r =
-      shell(dir_, "SHEARDEM_SWEEP_TEST_DIE='phi=0.8/seed1@0.15' " + mpirun("--enable-recovery") + sweep(out, "--heartbeat 0.5"));
+  KillRunHolder killer(out / "phi=0.8" / "seed1", 0.15);
+  const Result r = shell(dir_, mpirun("--enable-recovery") + sweep(out, "--heartbeat 0.5"));
+  ASSERT_GT(killer.stop(), 0) << "no worker was seen running phi=0.8/seed1\n" << r.output;
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("this rank dies 0.15 s into phi=0.8/seed1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("phi=0.8/seed1 goes back to the queue (try 2 of 3 next)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("4 runs done, 0 failed"), std::string::npos) << r.output;
   const H5File f = H5File::open_read((out / "sweep.h5").string());
@@ -151,7 +206,9 @@ TEST_F(SweepScaleOut, WithoutRecoveryTheJobStopsNamingTheRunAndASecondMpirunResu
   GTEST_SKIP() << "built without MPI";
 #endif
   const fs::path ref = reference(), out = dir_ / "stopped";
-  const Result r = shell(dir_, "SHEARDEM_SWEEP_TEST_DIE='phi=0.8/seed1@0.15' " + mpirun("") + sweep(out, "--heartbeat 0.5"));
+  KillRunHolder killer(out / "phi=0.8" / "seed1", 0.15);
+  const Result r = shell(dir_, mpirun("") + sweep(out, "--heartbeat 0.5"));
+  ASSERT_GT(killer.stop(), 0) << "no worker was seen running phi=0.8/seed1\n" << r.output;
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.status, 124) << "a hang: " << r.output;
   const auto flight = r.output.find("in flight:\n");

@@ -26,7 +26,6 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -272,30 +271,6 @@ int schedule(Session& session, int size) {
 }
 
 // ---- a worker -------------------------------------------------------------------------------
-// The test hook SHEARDEM_SWEEP_TEST_DIE="<point>/seed<k>[@seconds]": the worker that is given
-// that run dies (SIGKILL) that many seconds (default 0.3) into it, once per run (a marker file
-// <out>/.test_died.<run>), so its re-queued try completes. Tests only.
-void arm_test_death(const Plan& plan, const Run& r) {
-  const char* hook = std::getenv("SHEARDEM_SWEEP_TEST_DIE");
-  if (hook == nullptr) return;
-  std::string spec = hook;
-  double delay = 0.3;
-  if (const auto at = spec.find('@'); at != std::string::npos) {
-    delay = std::atof(spec.c_str() + at + 1);
-    spec.resize(at);
-  }
-  // the marker lies outside the run's folder, which a fresh run clears
-  const std::string marker = plan.out + "/.test_died." + std::to_string(&r - plan.runs.data());
-  if (spec != run_label(plan, r) || fs::exists(marker)) return;
-  std::ofstream(marker) << "killed by SHEARDEM_SWEEP_TEST_DIE\n";
-  std::fprintf(stderr, "sheardem sweep: test hook SHEARDEM_SWEEP_TEST_DIE: this rank dies %.2f s into %s\n", delay,
-               spec.c_str());
-  std::thread([delay] {
-    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-    ::raise(SIGKILL);
-  }).detach();
-}
-
 int work(const Options& o, const Plan& plan, const Layout& layout) {
   std::mutex m;
   std::condition_variable cv;
@@ -360,7 +335,6 @@ int work(const Options& o, const Plan& plan, const Layout& layout) {
       have_job = false;
     }
     const Run& r = plan.runs[std::size_t(a.run)];
-    arm_test_death(plan, r);
     const auto t = Clock::now();
     int status = 1;
     try {
