@@ -1,5 +1,5 @@
 // The bookkeeping every way of running a sweep shares -- child processes on one machine
-// (runner.cpp), MPI ranks (mpi/scheduler.cpp), Slurm array tasks (`--run I`, `--collect`): the
+// (runner.cpp), MPI ranks (mpi/), Slurm array tasks (`--run I`, `--collect`): the
 // plan and the state of its runs, the folder lock, what a finished run leaves behind (run.where),
 // the point ensembles, the index sweep.h5 and the closing line. Host code, no Kokkos.
 #pragma once
@@ -82,7 +82,7 @@ class Session {
 // Before Kokkos starts: the threads of a `--run I` process, or mpi_prepare.
 std::shared_ptr<void> before_kokkos(const Options& o);
 
-// The MPI scheduler (mpi/scheduler.cpp): true when this process was started by an MPI launcher
+// The MPI sweep (mpi/launch.cpp): true when this process was started by an MPI launcher
 // with more than one rank (mpirun, mpiexec, srun) and this build has MPI.
 bool mpi_launched();
 // Before Kokkos starts: MPI_Init, and this rank's device and threads (KOKKOS_DEVICE_ID,
