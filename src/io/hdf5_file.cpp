@@ -1,10 +1,9 @@
-// H5File (hdf5_file.hpp) in one file on purpose: ~460 lines, but one class whose methods all share
-// the private type table (Type<T>, type_mismatch), the error helpers (hdf5_fail, hdf5_detail) and
-// the explicit instantiations; splitting it would only move those into a second header. Its
-// longest function is ~25 lines.
+// H5File (hdf5_file.hpp): the file, its objects and its datasets; the attributes are in
+// hdf5_attributes.cpp, the type table both use in hdf5_types.hpp.
 #include "io/hdf5_file.hpp"
 
 #include "io/file_check.hpp"
+#include "io/hdf5_types.hpp"
 
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -12,10 +11,12 @@
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
-#include <type_traits>
 #include <utility>
 
 namespace sheardem::io {
+
+using namespace detail;  // the type table (hdf5_types.hpp)
+
 namespace {
 
 // Innermost (first recorded) message of the current HDF5 error stack, "" if none.
@@ -28,62 +29,6 @@ std::string hdf5_detail() {
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk, &detail);
   H5Eclear2(H5E_DEFAULT);
   return detail;
-}
-
-// Native memory type, standard little-endian file type and class of each supported element type.
-template <class T>
-struct Type;
-template <>
-struct Type<double> {
-  static hid_t mem() { return H5T_NATIVE_DOUBLE; }
-  static hid_t file() { return H5T_IEEE_F64LE; }
-  static constexpr const char* name = "float64";
-};
-template <>
-struct Type<float> {  // the reduced reproduction files' maps (read as float, never silently as double)
-  static hid_t mem() { return H5T_NATIVE_FLOAT; }
-  static hid_t file() { return H5T_IEEE_F32LE; }
-  static constexpr const char* name = "float32";
-};
-template <>
-struct Type<std::int64_t> {
-  static hid_t mem() { return H5T_NATIVE_INT64; }
-  static hid_t file() { return H5T_STD_I64LE; }
-  static constexpr const char* name = "int64";
-};
-template <>
-struct Type<std::int32_t> {
-  static hid_t mem() { return H5T_NATIVE_INT32; }
-  static hid_t file() { return H5T_STD_I32LE; }
-  static constexpr const char* name = "int32";
-};
-template <>
-struct Type<std::uint64_t> {
-  static hid_t mem() { return H5T_NATIVE_UINT64; }
-  static hid_t file() { return H5T_STD_U64LE; }
-  static constexpr const char* name = "uint64";
-};
-
-// "" when a stored type `stored` can be read as T without loss, else what is wrong. Doubles must
-// be stored as 8-byte floats (bit-exact), integers with the same signedness and no more bytes.
-template <class T>
-std::string type_mismatch(hid_t stored) {
-  const H5T_class_t cls = H5Tget_class(stored);
-  const std::size_t size = H5Tget_size(stored);
-  bool ok = false;
-  if constexpr (std::is_floating_point_v<T>) {
-    ok = cls == H5T_FLOAT && size == sizeof(T);
-  } else {
-    const bool stored_signed = H5Tget_sign(stored) == H5T_SGN_2;
-    ok = cls == H5T_INTEGER && stored_signed == std::is_signed_v<T> && size <= sizeof(T);
-  }
-  if (ok) return "";
-  const char* kind = cls == H5T_FLOAT     ? "float"
-                     : cls == H5T_INTEGER ? (H5Tget_sign(stored) == H5T_SGN_2 ? "int" : "uint")
-                     : cls == H5T_STRING  ? "string"
-                                          : "non-numeric";
-  return fmt::format("stored as {}{} ({} bytes), expected {}", kind,
-                     cls == H5T_STRING ? "" : std::to_string(8 * size), size, Type<T>::name);
 }
 
 std::string parent_of(const std::string& object) {
@@ -235,12 +180,7 @@ bool H5File::is_dataset(const std::string& object) const {
 AttrKind H5File::dataset_kind(const std::string& dataset) const {
   Handle d = open_dataset(dataset);
   Handle type(H5Dget_type(d.get()), H5Tclose);
-  switch (H5Tget_class(type.get())) {
-    case H5T_FLOAT: return AttrKind::floating;
-    case H5T_INTEGER: return AttrKind::integer;
-    case H5T_STRING: return AttrKind::string;
-    default: return AttrKind::other;
-  }
+  return kind_of(type.get());
 }
 
 std::size_t H5File::element_size(const std::string& dataset) const {
@@ -275,9 +215,7 @@ void H5File::write_1d(const std::string& dataset, const std::vector<T>& values) 
 }
 
 void H5File::write_strings(const std::string& dataset, const std::vector<std::string>& values) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), H5T_VARIABLE);
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  const Handle type = utf8_string_type();
   std::vector<const char*> text;
   for (const auto& v : values) text.push_back(v.c_str());
   const hsize_t dims[1] = {values.size()};
@@ -293,9 +231,7 @@ std::vector<std::string> H5File::read_strings(const std::string& dataset) const 
   Handle stored(H5Dget_type(d.get()), H5Tclose);
   if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) <= 0)
     fail(dataset, "expected variable-length strings");
-  Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mem.get(), H5T_VARIABLE);
-  H5Tset_cset(mem.get(), H5T_CSET_UTF8);
+  const Handle mem = utf8_string_type();
   std::vector<char*> text(n, nullptr);
   if (n > 0 && H5Dread(d.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()) < 0)
     fail(dataset, "reading the dataset failed");
@@ -362,121 +298,5 @@ SHEARDEM_IO_INSTANTIATE(std::int64_t)
 SHEARDEM_IO_INSTANTIATE(std::int32_t)
 SHEARDEM_IO_INSTANTIATE(std::uint64_t)
 #undef SHEARDEM_IO_INSTANTIATE
-
-// ---- attributes -------------------------------------------------------------------------------
-
-void H5File::write_scalar_attr(const std::string& object, const std::string& name,
-                               hid_t mem_type, hid_t file_type, const void* value) {
-  const std::string where = object + "@" + name;
-  Handle obj = open_object(object);
-  if (H5Aexists(obj.get(), name.c_str()) > 0) H5Adelete(obj.get(), name.c_str());
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle a(H5Acreate2(obj.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-           H5Aclose);
-  if (!a.valid()) fail(where, "cannot create the attribute");
-  if (H5Awrite(a.get(), mem_type, value) < 0) fail(where, "writing the attribute failed");
-}
-
-void H5File::write_attr(const std::string& object, const std::string& name, double value) {
-  write_scalar_attr(object, name, Type<double>::mem(), Type<double>::file(), &value);
-}
-void H5File::write_attr(const std::string& object, const std::string& name, std::int64_t value) {
-  write_scalar_attr(object, name, Type<std::int64_t>::mem(), Type<std::int64_t>::file(), &value);
-}
-void H5File::write_attr(const std::string& object, const std::string& name,
-                        std::uint64_t value) {
-  write_scalar_attr(object, name, Type<std::uint64_t>::mem(), Type<std::uint64_t>::file(),
-                    &value);
-}
-void H5File::write_attr(const std::string& object, const std::string& name,
-                        const std::string& value) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), H5T_VARIABLE);
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  const char* text = value.c_str();
-  write_scalar_attr(object, name, type.get(), type.get(), &text);
-}
-
-Handle H5File::open_attr(const std::string& object, const std::string& name) const {
-  Handle obj = open_object(object);
-  if (H5Aexists(obj.get(), name.c_str()) <= 0) fail(object, "missing attribute '" + name + "'");
-  Handle a(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!a.valid()) fail(object, "cannot open attribute '" + name + "'");
-  return a;
-}
-
-bool H5File::has_attr(const std::string& object, const std::string& name) const {
-  if (!exists(object)) return false;
-  Handle obj = open_object(object);
-  return H5Aexists(obj.get(), name.c_str()) > 0;
-}
-
-std::vector<std::string> H5File::attr_names(const std::string& object) const {
-  Handle obj = open_object(object);
-  std::vector<std::string> names;
-  auto collect = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
-    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
-    return 0;
-  };
-  if (H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names) < 0)
-    fail(object, "cannot list the attributes");
-  return names;
-}
-
-AttrKind H5File::attr_kind(const std::string& object, const std::string& name) const {
-  Handle a = open_attr(object, name);
-  Handle type(H5Aget_type(a.get()), H5Tclose);
-  switch (H5Tget_class(type.get())) {
-    case H5T_FLOAT: return AttrKind::floating;
-    case H5T_INTEGER: return AttrKind::integer;
-    case H5T_STRING: return AttrKind::string;
-    default: return AttrKind::other;
-  }
-}
-
-template <class T>
-T H5File::read_attr(const std::string& object, const std::string& name) const {
-  Handle a = open_attr(object, name);
-  Handle type(H5Aget_type(a.get()), H5Tclose);
-  Handle space(H5Aget_space(a.get()), H5Sclose);
-  const std::string where = object + "@" + name;
-  if (const std::string bad = type_mismatch<T>(type.get()); !bad.empty()) fail(where, bad);
-  if (H5Sget_simple_extent_npoints(space.get()) != 1) fail(where, "not a scalar");
-  T value{};
-  if (H5Aread(a.get(), Type<T>::mem(), &value) < 0) fail(where, "reading the attribute failed");
-  return value;
-}
-template double H5File::read_attr<double>(const std::string&, const std::string&) const;
-template std::int64_t H5File::read_attr<std::int64_t>(const std::string&,
-                                                      const std::string&) const;
-template std::uint64_t H5File::read_attr<std::uint64_t>(const std::string&,
-                                                        const std::string&) const;
-
-std::string H5File::read_string_attr(const std::string& object, const std::string& name) const {
-  Handle a = open_attr(object, name);
-  Handle type(H5Aget_type(a.get()), H5Tclose);
-  Handle space(H5Aget_space(a.get()), H5Sclose);
-  const std::string where = object + "@" + name;
-  if (H5Tget_class(type.get()) != H5T_STRING) fail(where, "not a string attribute");
-  if (H5Sget_simple_extent_npoints(space.get()) != 1) fail(where, "not a single string");
-  // Read in the stored character set; the memory type only differs in being variable or fixed.
-  Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
-  if (H5Tis_variable_str(type.get()) > 0) {
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    char* text = nullptr;
-    if (H5Aread(a.get(), mem.get(), &text) < 0) fail(where, "reading the attribute failed");
-    std::unique_ptr<char, herr_t (*)(void*)> owned(text, H5free_memory);
-    return text ? std::string(text) : std::string();
-  }
-  const std::size_t size = H5Tget_size(type.get());
-  H5Tset_size(mem.get(), size);
-  H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);  // HDF5 converts space padding to NULs
-  std::string text(size, '\0');
-  if (size > 0 && H5Aread(a.get(), mem.get(), text.data()) < 0)
-    fail(where, "reading the attribute failed");
-  text.resize(std::min(text.find('\0'), text.size()));
-  return text;
-}
 
 }  // namespace sheardem::io
