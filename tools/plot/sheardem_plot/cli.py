@@ -95,7 +95,7 @@ def build_parser():
 
 
 def main(argv=None):
-    from . import checks, figures, h5io
+    from . import checks, fig3, figures, h5io
     a = build_parser().parse_args(argv)
     try:
         if a.cmd == "fig1":
@@ -103,7 +103,7 @@ def main(argv=None):
         elif a.cmd == "fig2":
             v, rc = figures.fig2(a.inputs, a.out, a.n_sigma, a.a_min, a.k_max)
         elif a.cmd == "fig3":
-            v, rc = figures.fig3(a.spectrum, a.theory, a.out, a.theory_band, a.seeds)
+            v, rc = fig3.fig3(a.spectrum, a.theory, a.out, a.theory_band, a.seeds)
         elif a.cmd == "fig5":
             v, rc = figures.fig5(a.inputs, a.out, a.strains, a.bins)
         elif a.cmd == "fig6":
