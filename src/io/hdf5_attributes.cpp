@@ -60,11 +60,7 @@ bool H5File::has_attr(const std::string& object, const std::string& name) const 
 std::vector<std::string> H5File::attr_names(const std::string& object) const {
   Handle obj = open_object(object);
   std::vector<std::string> names;
-  auto collect = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
-    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
-    return 0;
-  };
-  if (H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names) < 0)
+  if (H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name<H5A_info_t>, &names) < 0)
     fail(object, "cannot list the attributes");
   return names;
 }

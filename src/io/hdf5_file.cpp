@@ -152,11 +152,7 @@ Handle H5File::open_dataset(const std::string& dataset) const {
 std::vector<std::string> H5File::children(const std::string& group) const {
   Handle g = open_object(group);
   std::vector<std::string> names;
-  auto collect = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
-    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
-    return 0;
-  };
-  if (H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names) < 0)
+  if (H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name<H5L_info_t>, &names) < 0)
     fail(group, "cannot list the group");
   return names;
 }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "io/hdf5_file.hpp"
 
@@ -78,6 +79,14 @@ inline AttrKind kind_of(hid_t type) {
     case H5T_STRING: return AttrKind::string;
     default: return AttrKind::other;
   }
+}
+
+// The callback of H5Literate / H5Aiterate2 (Info: H5L_info_t / H5A_info_t) that lists names:
+// appends each to the std::vector<std::string> at `out`.
+template <class Info>
+herr_t collect_name(hid_t, const char* name, const Info*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+  return 0;
 }
 
 // Variable-length UTF-8 strings (h5py reads them as str).
