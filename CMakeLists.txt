@@ -21,6 +21,16 @@ set(SHEARDEM_TEST_THREADS 2 CACHE STRING "Threads for OpenMP tests")
 # ---- Kokkos: a user's install (Kokkos_ROOT) or the bootstrap of scripts/setup --------------
 find_package(Kokkos 3.4 CONFIG REQUIRED)
 message(STATUS "Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}; devices: ${Kokkos_DEVICES}")
+# A CUDA Kokkos links the shared CUDA runtime (CUDA::cudart); a binary that must run on a node
+# without the toolkit (scripts/gpu-pack) takes the static one instead: only the driver,
+# libcuda.so.1, is the node's.
+option(SHEARDEM_STATIC_CUDART "Link the CUDA runtime statically (CUDA builds)" ON)
+if(SHEARDEM_STATIC_CUDART AND TARGET CUDA::cudart AND TARGET CUDA::cudart_static)
+  get_target_property(_static CUDA::cudart_static IMPORTED_LOCATION)
+  get_target_property(_deps CUDA::cudart_static INTERFACE_LINK_LIBRARIES)
+  set_target_properties(CUDA::cudart PROPERTIES IMPORTED_LOCATION "${_static}" INTERFACE_LINK_LIBRARIES "${_deps}")
+  message(STATUS "CUDA runtime: static (${_static})")
+endif()
 
 include(SheardemDependencies)
 include(SheardemWarnings)

@@ -77,6 +77,18 @@ foreach(_kind kernels physics slow)
       add_test(NAME ${_name}_${_b} COMMAND ${_name}_${_b})
       set_tests_properties(${_name}_${_b} PROPERTIES LABELS ${_label} TIMEOUT 900)
       sheardem_test_env(${_name}_${_b} ${_b})
+      if(NOT _kind STREQUAL "slow")
+        list(APPEND _device_tus_${_b} ${_tu})
+      endif()
     endforeach()
   endforeach()
+endforeach()
+
+# test_device_<B>: every kernels/ and physics/ test of one backend in one binary (not built by
+# default, not registered with ctest). scripts/gpu-pack carries it to a GPU node, where one binary of
+# ~20 MB fits the pack and 18 do not; scripts/gpu-check runs it there.
+foreach(_b IN LISTS _enabled_backends)
+  add_executable(test_device_${_b} EXCLUDE_FROM_ALL ${_device_tus_${_b}})
+  target_link_libraries(test_device_${_b} PRIVATE sheardem_core sheardem_gtest_main sheardem_warnings)
+  target_compile_definitions(test_device_${_b} PRIVATE SHEARDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

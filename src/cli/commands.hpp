@@ -21,5 +21,6 @@ Command add_theory_command(CLI::App& parent);    // src/cli/theory_command.cpp
 Command add_sweep_command(CLI::App& parent);     // src/cli/sweep_command.cpp
 Command add_bench_command(CLI::App& parent);     // src/cli/bench_command.cpp
 Command add_anisotropy_command(CLI::App& parent);  // src/cli/anisotropy_command.cpp
+Command add_summary_command(CLI::App& parent);   // src/cli/summary_command.cpp
 
 }  // namespace sheardem::cli

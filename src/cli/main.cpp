@@ -1,7 +1,7 @@
 // sheardem: one executable, subcommands per stage.
-//   sheardem run DECK [--set section.key=value ...] [--out DIR] [--restart] [--quiet]
+//   sheardem run DECK [--set section.key=value ...] [--out DIR] [--restart] [--quiet] [--force-kernel K]
 //   sheardem check DECK [--set ...]      validate and print the resolved deck
-//   sheardem spectrum|theory|sweep|bench ...   (registered by their stages, src/cli/commands.hpp)
+//   sheardem spectrum|theory|sweep|bench|anisotropy|summary ...   (registered by their stages, src/cli/commands.hpp)
 //   sheardem --version
 // Exit status: 0 ok, 2 bad input (deck or command line), 3 the simulation stopped, 1 other errors.
 #include <CLI/CLI.hpp>
@@ -41,6 +41,11 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output directory (default: output.dir of the deck)");
   run->add_flag("--restart", restart, "continue from <out>/checkpoint.h5");
   run->add_flag("--quiet", quiet, "no progress line on stderr");
+  std::string force_kernel;
+  run->add_option("--force-kernel", force_kernel,
+                  "force kernel shape: gather (the GPU's, bit for bit on any backend) or newton (host); "
+                  "default: the backend's")
+      ->check(CLI::IsMember({"gather", "newton"}));
   const auto memory_option = [&](CLI::App* c) {
     c->add_option("--max-memory", max_memory_gib, "refuse a run whose memory estimate exceeds this many GiB "
                                                   "(default: the machine's memory)")
@@ -56,7 +61,7 @@ int main(int argc, char** argv) {
   const sheardem::cli::Command stages[] = {
       sheardem::cli::add_spectrum_command(app), sheardem::cli::add_theory_command(app),
       sheardem::cli::add_sweep_command(app), sheardem::cli::add_bench_command(app),
-      sheardem::cli::add_anisotropy_command(app)};
+      sheardem::cli::add_anisotropy_command(app), sheardem::cli::add_summary_command(app)};
 
   try {
     app.parse(argc, argv);
@@ -110,6 +115,7 @@ int main(int argc, char** argv) {
     opt.out_dir = out_dir;
     opt.restart = restart;
     opt.quiet = quiet;
+    opt.force_kernel = force_kernel;
     return sheardem::run_simulation(params, resolved, opt);
   });
 }

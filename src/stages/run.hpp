@@ -11,6 +11,10 @@ struct RunOptions {
   std::string out_dir;  // overrides output.dir when not empty
   bool restart = false; // continue from <out>/checkpoint.h5
   bool quiet = false;   // no progress line
+  // "gather" (the GPU's shape) or "newton" (the host's) instead of the backend's force kernel
+  // (kernels/forces.hpp): `sheardem run --force-kernel gather` on a host backend gives the
+  // trajectory a GPU should reproduce bit for bit (scripts/gpu-check). "": the backend's.
+  std::string force_kernel;
   // Tests only (no command-line flag): after this step, return at once as a kill -9 would leave
   // the folder -- no final outputs, no run.complete; run_simulation then returns 137. < 0: off.
   std::int64_t abandon_after_step = -1;
