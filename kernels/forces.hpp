@@ -61,13 +61,15 @@ constexpr ForceKernel default_force_kernel() {
 // added unconditionally (adding +-0 to a sum changes no bit of it) but the counts.
 struct PairTerms {
   double dx, dy;              // r_i - r_j (minimum image)
-  double fx, fy, xi, sx, sy;  // force on i, overlap, new spring
+  double fx, fy;              // force on i
+  double en, et;              // elastic energy of the normal and the tangential spring (the law's)
   double work;                // dgamma dy fx (shear work on the pair: subtracted)
   double dn, dt, ds;          // dissipation: normal, tangential, sliding
   bool touching, sliding;
   KOKKOS_INLINE_FUNCTION static PairTerms of(const ContactInput& in, const ContactOutput& c, double dgamma) {
-    return PairTerms{in.dx,   in.dy,         c.fx,          c.fy,           c.xi,       c.sx,     c.sy,
-                     dgamma * in.dy * c.fx, c.diss_normal, c.diss_tangential, c.diss_sliding, c.touching, c.sliding};
+    return PairTerms{in.dx,         in.dy,         c.fx,          c.fy,
+                     c.elastic_normal, c.elastic_tangential, dgamma * in.dy * c.fx, c.diss_normal,
+                     c.diss_tangential, c.diss_sliding, c.touching, c.sliding};
   }
 };
 
@@ -89,7 +91,7 @@ struct OwnerTallies {
   }
 
   // a slot evaluated by the law (touching, or a spring being cleared: its energy is in dt)
-  KOKKOS_INLINE_FUNCTION void add(const PairTerms& p, const ContactLaw& law) {
+  KOKKOS_INLINE_FUNCTION void add(const PairTerms& p) {
     if constexpr (Cumulative) {
       double v[tally::n_cumulative];
       cumulative_terms(p, v);
@@ -100,8 +102,8 @@ struct OwnerTallies {
       pxy += p.dx * p.fy;
       pyx += p.dy * p.fx;
       pyy += p.dy * p.fy;
-      en += 0.5 * law.k_n * p.xi * p.xi;
-      et += 0.5 * law.k_t * (p.sx * p.sx + p.sy * p.sy);
+      en += p.en;
+      et += p.et;
       nct += p.touching ? 1.0 : 0.0;
       nsl += p.sliding ? 1.0 : 0.0;
     }
@@ -168,8 +170,8 @@ struct PairContext {
     in.rj = 0.5 * d(j);
     in.sx = lsx(i, k);
     in.sy = lsy(i, k);
-    const double rsum = in.ri + in.rj;
-    if (in.dx * in.dx + in.dy * in.dy >= rsum * rsum && in.sx == 0.0 && in.sy == 0.0) return false;
+    const double reach = law.reach(in.ri, in.rj);  // (beyond it with no spring: exact zeros)
+    if (in.dx * in.dx + in.dy * in.dy >= reach * reach && in.sx == 0.0 && in.sy == 0.0) return false;
     // full velocities: peculiar parts plus the mean-flow difference rate * dy e_x
     in.dvx = (o.vx - vx(j)) + box.rate * in.dy;
     in.dvy = o.vy - vy(j);
@@ -207,7 +209,7 @@ void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSp
           pfx(i, k) = c.fx;  // zero when not touching
           pfy(i, k) = c.fy;
           ptj(i, k) = c.tj;
-          tally.add(PairTerms::of(in, c, ctx.dgamma), ctx.law);
+          tally.add(PairTerms::of(in, c, ctx.dgamma));
           if (!c.touching) continue;
           f_x += c.fx;
           f_y += c.fy;
@@ -342,7 +344,8 @@ struct NewtonStripes {
     double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
     double *__restrict owork = out[slot::work] + row0, *__restrict odn = out[slot::diss_normal] + row0;
     double *__restrict odt = out[slot::diss_tangential] + row0, *__restrict ods = out[slot::diss_sliding] + row0;
-    double *__restrict oxi = out[slot::xi] + row0, *__restrict oflags = out[slot::flags] + row0;
+    double *__restrict oen = out[slot::elastic_normal] + row0, *__restrict oet = out[slot::elastic_tangential] + row0;
+    double *__restrict oflags = out[slot::flags] + row0;
     const Box b = box;
     const ContactLaw cl = law;
     const double dt_ = dt, dgamma_ = dgamma;
@@ -372,7 +375,8 @@ struct NewtonStripes {
       odt[t - t0] = p.dt;
       ods[t - t0] = p.ds;
       if constexpr (Instant) {
-        oxi[t - t0] = c.xi;
+        oen[t - t0] = c.elastic_normal;
+        oet[t - t0] = c.elastic_tangential;
         oflags[t - t0] = (c.touching ? 1.0 : 0.0) + (c.sliding ? 2.0 : 0.0);
       }
     }
@@ -393,8 +397,8 @@ struct NewtonStripes {
         fx(j) -= out[slot::fx][r];
         fy(j) -= out[slot::fy][r];
         tq(j) += out[slot::tj][r];
-        const PairTerms pt = terms(i, j, u, r);
-        if constexpr (Instant) tally.add(pt, law);
+        const PairTerms pt = terms(i, j, r);
+        if constexpr (Instant) tally.add(pt);
         add_cumulative(pt, acc);
       }
       fx(i) += f_x;
@@ -449,16 +453,15 @@ struct NewtonStripes {
     return p;
   }
 
-  // flat slot t's PairTerms, from scratch row u (and, for the instant tallies, the pair's separation)
-  PairTerms terms(int i, int j, int t, int u) const {
+  // a pair's PairTerms, from its scratch row u (and, for the instant tallies, its separation)
+  PairTerms terms(int i, int j, int u) const {
     PairTerms p = budget_terms(u);
     if constexpr (Instant) separation(x, y, i, j, box, p.dx, p.dy);
     p.fx = out[slot::fx][u];
     p.fy = out[slot::fy][u];
-    p.sx = ssx[t];
-    p.sy = ssy[t];
     if constexpr (Instant) {
-      p.xi = out[slot::xi][u];
+      p.en = out[slot::elastic_normal][u];
+      p.et = out[slot::elastic_tangential][u];
       const double flags = out[slot::flags][u];
       p.touching = flags == 1.0 || flags == 3.0;
       p.sliding = flags >= 2.0;

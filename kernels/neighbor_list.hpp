@@ -22,10 +22,11 @@
 namespace sheardem {
 
 // The columns of the newton kernel's slot scratch (NeighborList::slot_out, kernels/forces.hpp):
-// the pair's force and torques, the budget's terms, and for the instant tallies the overlap and
-// flags (1 touching, 2 sliding). (The new spring goes to the slot's stream, slot_sx / slot_sy.)
+// the pair's force and torques, the budget's terms, and for the instant tallies the springs'
+// elastic energies and flags (1 touching, 2 sliding). (The new spring goes to the slot's stream,
+// slot_sx / slot_sy.)
 namespace slot {
-enum : int { fx, fy, ti, tj, work, diss_normal, diss_tangential, diss_sliding, xi, flags, count };
+enum : int { fx, fy, ti, tj, work, diss_normal, diss_tangential, diss_sliding, elastic_normal, elastic_tangential, flags, count };
 }
 
 template <class ExecSpace>

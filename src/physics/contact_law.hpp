@@ -1,21 +1,30 @@
-// The contact law of the paper (Sec. II): linear spring-dashpot normal and tangential forces,
-// Coulomb slip. A small value type: the force kernel calls evaluate() once per pair (in the slot of
-// its owner, kernels/neighbor_list.hpp), and a test can call it alone on two disks.
+// The contact laws' contract, and the law of the paper (Sec. II).
 //
-// Tangential rule (the same as LAMMPS gran/hooke/history, so the peer comparison is like for like,
-// except at the first step of a sliding contact, see (4)):
-//  (1) the spring s is the accumulated tangential displacement of the contact points,
-//      s += v_t dt, with v_t the tangential relative velocity of the contact points (spins and the
-//      mean-flow difference rate * dy e_x included);
-//  (2) s is projected onto the current tangent plane (its normal part removed);
-//  (3) trial force f_t = -k_t s - eta_t v_t;
-//  (4) if |f_t| > mu |f_n|: f_t is scaled to magnitude mu |f_n| and the spring is reset to the value
-//      that spring + dashpot would need to give exactly that force: s = -(f_t + eta_t v_t) / k_t.
-//      (LAMMPS sets f_t = 0 when the spring is still zero; we cap instead, so no step of a contact
-//      is frictionless.)
-//  (5) when the pair separates the spring is cleared; its elastic energy counts as dissipated.
-// f_n = k_n xi - eta_n v_n may turn attractive at the end of a collision (as in the paper and
-// LAMMPS without limit_damping); the Coulomb cap uses |f_n|.
+// A contact law is a small value type with
+//   KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput&, double dt) const;
+//   KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const;
+//   KOKKOS_INLINE_FUNCTION bool frictional() const;
+// that the force kernels (kernels/forces.hpp) call once per pair, in the slot of its owner
+// (kernels/neighbor_list.hpp), and that a test can call alone on two disks. Its contract, which
+// the kernels rely on and tests/kernels/test_contact_law.cpp checks for every law:
+//  (a) Branch-free: every value is computed and the cases (separated, sliding, frictionless) are
+//      selected at the end with `c ? a : b` on values and `&`, `|` on bools, never `if`, `&&`, `||`
+//      on the pair. The newton kernel runs the law over a block of slots in one SIMD loop; a branch
+//      stops g++ 12 from vectorizing it (measured 2.3x slower). A selected value is the same
+//      arithmetic a branch would do, bit for bit.
+//  (b) A separated pair (|r_ij| >= reach(r_i, r_j)) with no spring (s = 0) gives +0.0 in every
+//      output (not -0.0: a sum that starts at +0 and adds +0 is unchanged, so the kernels may add
+//      such a pair or leave it out without moving a bit: the newton kernel's near slots).
+//  (c) Contact begins at reach(r_i, r_j): r_i + r_j for the laws here. The neighbour list holds the
+//      pairs within the reach plus the skin, the near slots those within it plus the margin.
+//  (d) The law owns every per-pair number: forces, torques, the new spring, the dissipation and
+//      the springs' elastic energies (the kernels only sum them); i and j swapped (and the input
+//      spring negated) negate the force and the spring and swap the torques, bit for bit (after a
+//      reordering the other disk may own the pair).
+//
+// The paper's law (ContactLaw below): linear spring-dashpot normal and tangential forces, Coulomb
+// slip. Tangential rule (the same as LAMMPS gran/hooke/history, so the peer comparison is like for
+// like, except at the first step of a sliding contact, see (4)):
 #pragma once
 #include "core/kokkos_compat.hpp"
 
@@ -41,6 +50,8 @@ struct ContactOutput {
   double diss_normal;        // energy dissipated this step, by the normal dashpot
   double diss_tangential;    // by the tangential dashpot and sliding (sliding included)
   double diss_sliding;       // of which on a sliding step (the whole tangential part then)
+  double elastic_normal;     // energy stored in the contact after this step: normal spring
+  double elastic_tangential; // and tangential spring
 };
 
 struct ContactLaw {
@@ -48,6 +59,8 @@ struct ContactLaw {
 
   // (& and |, not && and ||: no branch in a vector loop)
   KOKKOS_INLINE_FUNCTION bool frictional() const { return (mu > 0.0) & ((k_t > 0.0) | (eta_t > 0.0)); }
+  // contact at r_i + r_j, nothing beyond
+  KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const { return ri + rj; }
 
   // Written without branches on the pair (every value is computed, the separated and sliding
   // cases are selected at the end) so that a loop over pairs vectorizes (kernels/forces.hpp);
@@ -115,6 +128,9 @@ struct ContactLaw {
     out.diss_normal = touching ? diss_n : 0.0;
     out.diss_tangential = touching ? (fr ? diss_t : 0.0) : e_old;
     out.diss_sliding = out.sliding ? diss_t : 0.0;
+    // the springs' energies, of the selected values (+0 when separated)
+    out.elastic_normal = 0.5 * k_n * out.xi * out.xi;
+    out.elastic_tangential = 0.5 * k_t * (out.sx * out.sx + out.sy * out.sy);
     return out;
   }
 };
