@@ -6,11 +6,14 @@ the node has python3 and nothing else.
 The scene rule (docs/performance.md section 5). The reference (docs/performance/gpu-check-reference.json,
 made by `scripts/gpu-check --backend openmp --write-reference`) holds the scene run twice on the host
 from the same packing: with the GPU's force shape (`--force-kernel gather`) and with the host's
-(newton), whose sums run in another order. The two differ only by rounding, grown by the dynamics'
-chaos over 2e4 steps: that difference d is the scale of "the same physics, other rounding". A node's
-run passes an observable when |node - gather| <= 3 d + 2 se, se the gather run's block error of the
-mean (the noise of the time average); and it is bitwise when every column's final value equals the
-gather run's (a GPU that adds in the Serial order, with no FMA contraction, can give that).
+(newton), whose sums run in another order. The two differ only by rounding, grown by the dynamics
+over 2e4 steps: that difference d is the scale of "the same code, other rounding" (measured: 2e-7
+to 6e-5 of each mean). A node's run passes an observable when |node - gather| <= 10 d + 1e-9 |gather|:
+a device that computes what the host code computes differs from it by rounding at most, in another
+order. It is bitwise when every column's final value equals the gather run's (a GPU that adds in the
+Serial order, with no FMA contraction, can give that). The segment's own statistical error of each
+mean (2 se, 2-14 % here: the means trend over the segment) is reported beside it, not used: a device
+error of a few per cent would hide inside it.
 
     compare-scene.py --out OUT --pack PACK --backend B --device TEXT --seconds S --failed "A;B"
                      [--write-reference FILE]
@@ -67,18 +70,20 @@ def compare(scene, ref):
     rows, ok = {}, True
     for k in COMPARED:
         d = abs(g[k]["mean"] - nw[k]["mean"])
-        tol = 3 * d + 2 * g[k]["se"]
+        tol = 10 * d + 1e-9 * abs(g[k]["mean"])
         diff = c[k]["mean"] - g[k]["mean"]
         good = abs(diff) <= tol
         ok &= good
         rows[k] = {"node": c[k]["mean"], "node_se": c[k]["se"], "reference": g[k]["mean"], "reference_se": g[k]["se"],
                    "rounding_twin_difference": d, "difference": diff, "tolerance": tol,
+                   "within_two_se": abs(diff) <= 2 * g[k]["se"],
                    "difference_over_tolerance": abs(diff) / tol if tol > 0 else (0.0 if diff == 0 else math.inf),
                    "agrees": good}
     bitwise = all(c[k]["final"] == g[k]["final"] for k in c if k in g)
     return {"ran": True, "agrees": ok, "bitwise_gather_reference": bitwise, "rows_used": scene["rows_used"],
             "strain_range": scene["strain_range"], "observables": rows,
-            "rule": "|node - gather| <= 3 |gather - newton| + 2 se(gather), per time-averaged observable"}
+            "rule": "|node - gather| <= 10 |gather - newton| + 1e-9 |gather|, per time-averaged observable "
+                    "(0.025 <= strain <= 0.05); within_two_se: the segment's statistical error, for context"}
 
 
 def main():
