@@ -99,7 +99,10 @@ const std::string& whole_run() {
 // the Gauss-Newton fit (src/spectrum/anisotropy.cpp) stops where no step lowers the residual and
 // accepts that point when the last step was under 1e-6, so the reordering's ~1e-16 can move the
 // iteration it stops at and the result by up to that step (seen on a loaded 2-core machine:
-// 4.7e-12, and on 2026-12-15 2.3e-8 relative on index_j3_h14 and 2e-7 on systematic). Serial is
+// 4.7e-12, and on 2026-12-15 2.3e-8 relative on index_j3_h14 and 2e-7 on systematic; on
+// 2026-12-22 1.6e-11 absolute, 3.3e-6 relative, on a systematic of 4.7e-6 and 4.4e-15 on a
+// jackknife se of 2.4e-13). The fit is pinned to its step in units of A, so the anisotropy's
+// values compare on the scale 1 (1e-6 absolute), not relative to values that are ~0. Serial is
 // compared bitwise.
 void expect_same_spectrum(const std::string& a, const std::string& b) {
   const test::H5Comparison c =
@@ -107,7 +110,8 @@ void expect_same_spectrum(const std::string& a, const std::string& b) {
               : test::compare_h5(a + "/spectrum.h5", b + "/spectrum.h5", kTol,
                                  {{"/samples/error_estimate", 1e-6}, {"/@error_estimate", 1e-6},
                                   {"/anisotropy/", 1e-6}, {"/anisotropy_index", 1e-6},
-                                  {"/anisotropy_index_se", 1e-6}, {"/errors/", 1e-6}});
+                                  {"/anisotropy_index_se", 1e-6}, {"/errors/", 1e-6}},
+                                 {{"/anisotropy/", 1.0}, {"/anisotropy_index", 1.0}, {"/anisotropy_index_se", 1.0}});
   EXPECT_TRUE(c.equal()) << c.report();
   EXPECT_GT(c.datasets, 30);
   EXPECT_GT(c.values, 40u * 256u);  // the block maps at least

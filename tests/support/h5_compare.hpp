@@ -5,7 +5,9 @@
 // objects ("/samples/error_estimate", "/@error_estimate") or whole groups ("/anisotropy/") a
 // tolerance of their own. The scale is at least 1e-9: a one-value dataset whose value is a
 // rounding residue (a band's jackknife se of 2e-13 where the band's A is pinned) is compared
-// at rel_tol x 1e-9, not relative to itself. Returns the
+// at rel_tol x 1e-9, not relative to itself. `floors` raises that least scale for objects or groups
+// whose values have a unit of their own (an anisotropy fitted to a step of 1e-6 in units of A: scale
+// 1, so a jackknife se of 2e-13 or a systematic of 5e-6 compares to 1e-6 absolute). Returns the
 // differences, one line each (empty: equal), and counts what it compared.
 #pragma once
 #include <algorithm>
@@ -69,7 +71,7 @@ std::vector<T> read_any(const io::H5File& f, const std::string& d, const std::ve
 }
 
 inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::string& obj, double tol,
-                          const Tolerances& loose, H5Comparison& out) {
+                          const Tolerances& loose, const Tolerances& floors, H5Comparison& out) {
   const auto na = a.attr_names(obj), nb = b.attr_names(obj);
   if (na != nb) {
     out.differences.push_back(obj + ": different attribute names");
@@ -83,7 +85,8 @@ inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::s
       out.differences.push_back(where + ": different kinds");
     } else if (ka == io::AttrKind::floating) {
       const double x = a.read_attr<double>(obj, n), y = b.read_attr<double>(obj, n);
-      if (!same_double(x, y, tolerance_of(loose, where, tol), std::max(std::abs(x), std::abs(y))))
+      if (!same_double(x, y, tolerance_of(loose, where, tol),
+                       std::max({std::abs(x), std::abs(y), tolerance_of(floors, where, 0.0)})))
         out.differences.push_back(where + ": " + g17(x) + " != " + g17(y));
     } else if (ka == io::AttrKind::integer) {
       if (a.read_attr<std::int64_t>(obj, n) != b.read_attr<std::int64_t>(obj, n))
@@ -98,8 +101,8 @@ inline void compare_attrs(const io::H5File& a, const io::H5File& b, const std::s
 }
 
 inline void compare_group(const io::H5File& a, const io::H5File& b, const std::string& group, double tol,
-                          const Tolerances& loose, H5Comparison& out) {
-  compare_attrs(a, b, group, tol, loose, out);
+                          const Tolerances& loose, const Tolerances& floors, H5Comparison& out) {
+  compare_attrs(a, b, group, tol, loose, floors, out);
   const auto ca = a.children(group), cb = b.children(group);
   if (ca != cb) {
     std::string la, lb;
@@ -116,11 +119,11 @@ inline void compare_group(const io::H5File& a, const io::H5File& b, const std::s
       continue;
     }
     if (!da) {
-      compare_group(a, b, p, tol, loose, out);
+      compare_group(a, b, p, tol, loose, floors, out);
       continue;
     }
     ++out.datasets;
-    compare_attrs(a, b, p, tol, loose, out);
+    compare_attrs(a, b, p, tol, loose, floors, out);
     const auto sa = a.shape(p), sb = b.shape(p);
     const auto ka = a.dataset_kind(p), kb = b.dataset_kind(p);
     if (sa != sb || ka != kb) {
@@ -134,7 +137,7 @@ inline void compare_group(const io::H5File& a, const io::H5File& b, const std::s
     if (ka == io::AttrKind::floating) {
       const auto x = read_any<double>(a, p, sa), y = read_any<double>(b, p, sb);
       out.values += x.size();
-      double scale = 1e-9;
+      double scale = std::max(1e-9, tolerance_of(floors, p, 0.0));
       for (std::size_t i = 0; i < x.size(); ++i)
         if (std::isfinite(x[i]) && std::isfinite(y[i])) scale = std::max({scale, std::abs(x[i]), std::abs(y[i])});
       const double t = tolerance_of(loose, p, tol);
@@ -166,11 +169,11 @@ inline void compare_group(const io::H5File& a, const io::H5File& b, const std::s
 }  // namespace detail
 
 inline H5Comparison compare_h5(const std::string& file_a, const std::string& file_b, double rel_tol = 0,
-                               const detail::Tolerances& loose = {}) {
+                               const detail::Tolerances& loose = {}, const detail::Tolerances& floors = {}) {
   const io::H5File a = io::H5File::open_read(file_a);
   const io::H5File b = io::H5File::open_read(file_b);
   H5Comparison out;
-  detail::compare_group(a, b, "/", rel_tol, loose, out);
+  detail::compare_group(a, b, "/", rel_tol, loose, floors, out);
   return out;
 }
 
