@@ -4,14 +4,18 @@
     /usr/bin/python3 tools/reproduction/tables.py --check   # exit 1 naming every number that disagrees
     /usr/bin/python3 tools/reproduction/tables.py --write   # rewrite them from the JSON
 
-Two kinds of markers in README.md, docs/reproduction.md, docs/results.md and docs/theory.md:
+Two kinds of markers in README.md, docs/reproduction.md, docs/results.md, docs/theory.md,
+docs/performance.md and docs/scale-out.md:
   <!--table:NAME-->...<!--/table-->      a whole table (NAME below: fig1, fig2, dt, claims)
   <!--v FILE|SELECT|PATH|FMT-->...<!--/v-->   one number: the point of docs/reproduction/FILE.json whose
       fields match SELECT (k=v,k=v; numbers compared as floats), PATH into it (dots), FMT one of
       pm2 / pm3 (a dict with A/A_se or mean/se, or k_half/k_half_se -> "x ± se"), pmg (the same in %g),
-      f2 / f3 / f4 / g2 / g3 (a number),
+      f1 / f2 / f3 / f4 / g1 / g2 / g3 (a number),
       v (a verdict string).
-Text between the markers is generated; everything else is prose.
+  The performance tables and numbers (NAME perf_*, FILE perf:KIND) come from the committed bench and
+  run JSON of docs/performance/ and the decks, by tools/perf_table.py.
+Text between the markers is generated; everything else is prose. `--doc FILE` checks or writes only
+that file (tests/unit/test_doc_numbers.cpp: a copy of README with a wrong number must fail).
 """
 import argparse
 import json
@@ -23,8 +27,12 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.dirname(HERE))
+import perf_table  # noqa: E402  (tools/perf_table.py)
+
 JSON_DIR = os.path.join(ROOT, "docs", "reproduction")
-DOCS = ["README.md", "docs/reproduction.md", "docs/results.md", "docs/theory.md"]
+DOCS = ["README.md", "docs/reproduction.md", "docs/results.md", "docs/theory.md", "docs/performance.md",
+        "docs/scale-out.md"]
 BANDS = ("box", "large", "meso", "grain")
 
 
@@ -61,7 +69,8 @@ def fmt(v, f):
         return str(v)
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "n/a"
-    return {"f2": "{:.2f}", "f3": "{:.3f}", "f4": "{:.4f}", "g2": "{:.2g}", "g3": "{:.3g}", "d": "{:d}"}[f].format(v)
+    return {"f1": "{:.1f}", "f2": "{:.2f}", "f3": "{:.3f}", "f4": "{:.4f}", "g1": "{:.1g}", "g2": "{:.2g}", "g3": "{:.3g}",
+            "d": "{:d}"}[f].format(v)
 
 
 def select(name, sel):
@@ -85,6 +94,9 @@ def _eq(x, v):
 
 
 def value(spec):
+    if spec.startswith("perf:"):
+        kind, *args = spec[len("perf:"):].split("|")
+        return perf_table.value(kind, args[:-1], args[-1])
     name, sel, path, f = spec.split("|")
     v = select(name, sel)
     for k in path.split("."):
@@ -472,7 +484,8 @@ def table_fig2_N131072():
     return "\n".join(rows)
 
 
-TABLES = {"fig2_N131072": table_fig2_N131072, "paper": table_paper, "fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls}
+TABLES = {"fig2_N131072": table_fig2_N131072, "paper": table_paper, "fig2": table_fig2, "fig1": table_fig1, "dt": table_dt, "claims": table_claims, "pulls": table_pulls,
+          **perf_table.TABLES}
 
 # an empty table body (a new marker pair) must not reach the next table's end: the closing newline is optional
 TABLE_RE = re.compile(r"(<!--table:(\w+)-->\n)(.*?)(\n?<!--/table-->)", re.S)
@@ -484,7 +497,10 @@ def render(text, problems, where):
         name = m.group(2)
         new = TABLES[name]() if name in TABLES else f"(unknown table {name})"
         if new != m.group(3):
-            problems.append(f"{where}: table {name} differs from the JSON")
+            doc_rows, json_rows = m.group(3).split("\n"), new.split("\n")
+            k = next((i for i, (a, b) in enumerate(zip(doc_rows, json_rows)) if a != b), min(len(doc_rows), len(json_rows)))
+            problems.append(f"{where}: table {name} differs from the JSON; row {k + 1}: the doc says "
+                            f"'{doc_rows[k] if k < len(doc_rows) else ''}', the JSON gives '{json_rows[k] if k < len(json_rows) else ''}'")
         end = m.group(4) if m.group(4).startswith("\n") else "\n" + m.group(4)
         return m.group(1) + new + end
 
@@ -505,9 +521,11 @@ def main():
     g = ap.add_mutually_exclusive_group(required=True)
     g.add_argument("--check", action="store_true")
     g.add_argument("--write", action="store_true")
+    ap.add_argument("--doc", action="append", help="only this file (repeatable; default: %s)" % ", ".join(DOCS))
     a = ap.parse_args()
+    docs = a.doc or DOCS
     problems, count = [], 0
-    for rel in DOCS:
+    for rel in docs:
         path = os.path.join(ROOT, rel)
         if not os.path.exists(path):
             continue
@@ -519,7 +537,7 @@ def main():
     if a.check:
         for p in problems:
             print("DISAGREES:", p)
-        print(f"{count} generated numbers and tables in {len(DOCS)} docs: {len(problems)} disagree with the JSON")
+        print(f"{count} generated numbers and tables in {len(docs)} docs: {len(problems)} disagree with the JSON")
         sys.exit(1 if problems else 0)
     broken = [p for p in problems if "differs from the JSON" not in p and "the doc says" not in p]
     for p in broken:
