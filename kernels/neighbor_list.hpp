@@ -17,17 +17,10 @@
 #include <string>
 
 #include "kernels/binning.hpp"
+#include "kernels/pair_tallies.hpp"
 #include "system/system.hpp"
 
 namespace sheardem {
-
-// The columns of the newton kernel's slot scratch (NeighborList::slot_out, kernels/forces.hpp):
-// the pair's force and torques, the budget's terms, and for the instant tallies the springs'
-// elastic energies and flags (1 touching, 2 sliding). (The new spring goes to the slot's stream,
-// slot_sx / slot_sy.)
-namespace slot {
-enum : int { fx, fy, ti, tj, work, diss_normal, diss_tangential, diss_sliding, elastic_normal, elastic_tangential, flags, count };
-}
 
 template <class ExecSpace>
 struct NeighborList {
@@ -48,10 +41,11 @@ struct NeighborList {
   Kokkos::View<int*, memory_space> stripe_offset;  // stripe s: stripe_order[offset(s), offset(s+1))
   // The owner slots flat, in stripe order (particle stripe_order(p) owns slots
   // [owned_begin(p), owned_begin(p + 1))): slot t is row slot_i(t)'s slot k = slot_q(t) - i capacity,
-  // partner slot_j(t). The host's vector kernel walks them (kernels/forces.hpp).
+  // partner slot_j(t). The host's vector kernel walks them (kernels/forces_newton.hpp).
   // After a build they are all the owner slots (near_margin infinite). select_near keeps only the
-  // *near* ones, in the same order: the pair's gap |r_ij| - r_i - r_j below near_margin, or its
-  // spring not zero. A slot left out is apart with no spring, where the law gives exact zeros
+  // *near* ones, in the same order: the pair's gap |r_ij| - reach below near_margin (the law's
+  // reach, r_i + r_j for contact laws), or its spring not zero. A slot left out is apart with no
+  // spring, where the law gives exact zeros
   // (physics/contact_law.hpp), so leaving it out changes no bit of any sum (a sum that starts at
   // +0 and adds a +-0 is unchanged); the caller selects again before any pair left out can have
   // closed its gap (stages/simulation.hpp: the travel since the selection).
@@ -93,15 +87,17 @@ struct NeighborList {
     pair_tj = Kokkos::View<double**, memory_space>("sheardem::Neighbor::pair_tj", n, share_cap);
   }
 
-  // Pairs with |r_ij| < r_i + r_j + skin. Springs are left zero (ContactHistory restores them).
-  void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
+  // Pairs with |r_ij| < law.reach(r_i, r_j) + skin (physics/contact_law.hpp: beyond its reach a
+  // law gives zeros). Springs are left zero (ContactHistory restores them).
+  template <class Law>
+  void build(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box, const Law& law) {
     const int n = sys.n;
     springs_at = SpringsAt::rows;  // (the old slots' springs belong to the old rows: saved before, or lost)
     stripes = stripe_count(cells.nc);
     if (count.extent(0) != std::size_t(n) || reverse.extent(1) != std::size_t(with_shares() ? capacity : 0))
       allocate(n);
     for (;;) {
-      const int needed = fill(sys, cells, box);
+      const int needed = fill(sys, cells, box, law);
       if (needed > capacity) {
         capacity = needed + 4;  // grow and retry
       } else if (capacity > needed + 6) {
@@ -145,32 +141,38 @@ struct NeighborList {
     Kokkos::parallel_for(
         "sheardem::Neighbor::stripes", Kokkos::RangePolicy<ExecSpace>(0, S + 1),
         KOKKOS_LAMBDA(const int s) { off(s) = cell_off((s * nc / S) * nc); });
-    flatten_owned_slots(sys, NearSlot{});
+    flatten_owned_slots(sys, AllSlots{});
   }
 
-  // Which owner slots the flat slots hold: all (margin infinite), or the near ones (above).
+  // Which owner slots the flat slots hold: all (after a build), or the near ones: the pair's gap
+  // to the law's reach below the margin, or a spring.
+  struct AllSlots {
+    double margin = std::numeric_limits<double>::infinity();
+    KOKKOS_INLINE_FUNCTION bool operator()(int, int, int) const { return true; }
+  };
+  template <class Law>
   struct NearSlot {
     typename System<ExecSpace>::template view<double*> x, y, d;
     Kokkos::View<double**, memory_space> sx, sy;
     Box box;
+    Law law;
     double margin = std::numeric_limits<double>::infinity();
-    bool all = true;  // (margin infinite; set on the host: numeric_limits is not device code)
     KOKKOS_INLINE_FUNCTION bool operator()(int i, int k, int j) const {
-      if (all) return true;
       if (sx(i, k) != 0.0 || sy(i, k) != 0.0) return true;
       double dx = x(i) - x(j), dy = y(i) - y(j);
       box.minimum_image(dx, dy);
-      const double reach = 0.5 * (d(i) + d(j)) + margin;
+      const double reach = law.reach(0.5 * d(i), 0.5 * d(j)) + margin;
       return dx * dx + dy * dy < reach * reach;
     }
   };
 
   // Keep, of the owner slots, the near ones (after the springs are in their slots: a slot with a
   // spring is always kept). Only for the newton kernel's flat slots (`slots` and stripes).
-  void select_near(const System<ExecSpace>& sys, const Box& box, double margin) {
+  template <class Law>
+  void select_near(const System<ExecSpace>& sys, const Box& box, double margin, const Law& law) {
     if (!with_flat_slots()) return;
-    const bool all = !(margin < std::numeric_limits<double>::infinity());
-    flatten_owned_slots(sys, NearSlot{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, margin, all});
+    if (!(margin < std::numeric_limits<double>::infinity())) return flatten_owned_slots(sys, AllSlots{});
+    flatten_owned_slots(sys, NearSlot<Law>{sys.x, sys.y, sys.diameter, spring_x, spring_y, box, law, margin});
   }
 
   // The springs' rows up to date (the stream's values stored into them where it is the current copy).
@@ -212,7 +214,8 @@ struct NeighborList {
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)
-  void flatten_owned_slots(const System<ExecSpace>& sys, const NearSlot& near) {
+  template <class Near>
+  void flatten_owned_slots(const System<ExecSpace>& sys, const Near& near) {
     rows_current();  // (the near test reads the rows' springs)
     near_margin = near.margin;
     const int n = int(stripe_order.extent(0));
@@ -276,7 +279,8 @@ struct NeighborList {
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)
-  int fill(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box) {
+  template <class Law>
+  int fill(const System<ExecSpace>& sys, const CellList<ExecSpace>& cells, const Box& box, const Law& law) {
     auto count_ = count;
     auto nb = neighbors;
     auto sx = spring_x;
@@ -320,7 +324,7 @@ struct NeighborList {
                 if (j == i) continue;
                 double dx = xi - x(j), dy = yi - y(j);
                 b.minimum_image(dx, dy);
-                const double rc = ri + 0.5 * d(j) + skin_;
+                const double rc = law.reach(ri, 0.5 * d(j)) + skin_;
                 if (dx * dx + dy * dy < rc * rc) {
                   if (k < cap) {
                     nb(i, k) = j;

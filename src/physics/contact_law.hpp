@@ -22,11 +22,13 @@
 //      spring negated) negate the force and the spring and swap the torques, bit for bit (after a
 //      reordering the other disk may own the pair).
 //
-// The paper's law (ContactLaw below): linear spring-dashpot normal and tangential forces, Coulomb
-// slip. Tangential rule (the same as LAMMPS gran/hooke/history, so the peer comparison is like for
+// The laws' shared core (SpringDashpot below): normal and tangential spring-dashpot forces of the
+// pair's coefficients, Coulomb slip; the paper's law (HookeLaw, Sec. II) gives it constant
+// coefficients, physics/hertz_law.hpp ones that grow with the overlap. Tangential rule (the same as LAMMPS gran/hooke/history, so the peer comparison is like for
 // like, except at the first step of a sliding contact, see (4)):
 #pragma once
 #include "core/kokkos_compat.hpp"
+#include "physics/pair_outputs.hpp"
 
 namespace sheardem {
 
@@ -38,42 +40,44 @@ struct ContactInput {
   double sx, sy;        // spring before this step (in the stored frame)
 };
 
+// One member per row of the pair output table (physics/pair_outputs.hpp), in its order.
 struct ContactOutput {
-  bool touching;
-  bool sliding;
-  double fx, fy;             // force on i
-  double ti, tj;             // torques on i and on j (the same sign: tj = ti rj / ri)
-  double sx, sy;             // spring after this step
-  double fn;                 // normal force (signed, + = repulsive)
-  double xi;                 // overlap
-  double vn;                 // normal relative velocity
-  double diss_normal;        // energy dissipated this step, by the normal dashpot
-  double diss_tangential;    // by the tangential dashpot and sliding (sliding included)
-  double diss_sliding;       // of which on a sliding step (the whole tangential part then)
-  double elastic_normal;     // energy stored in the contact after this step: normal spring
-  double elastic_tangential; // and tangential spring
+#define SHEARDEM_PAIR_MEMBER(member, type, role, slot) type member;
+  SHEARDEM_PAIR_OUTPUTS(SHEARDEM_PAIR_MEMBER)
+#undef SHEARDEM_PAIR_MEMBER
 };
 
-struct ContactLaw {
-  double k_n = 0, eta_n = 0, k_t = 0, eta_t = 0, mu = 0;
+// The pair's geometry: separation, unit normal from j to i, overlap.
+struct ContactGeometry {
+  bool touching;
+  double r, nx, ny, xi;
+};
+KOKKOS_INLINE_FUNCTION ContactGeometry contact_geometry(const ContactInput& in) {
+  const double rsum = in.ri + in.rj;
+  const double r2 = in.dx * in.dx + in.dy * in.dy;
+  ContactGeometry g;
+  g.touching = r2 < rsum * rsum;
+  g.r = kmath::sqrt(r2);
+  const double inv_r = 1.0 / g.r;
+  g.nx = in.dx * inv_r;
+  g.ny = in.dy * inv_r;
+  g.xi = rsum - g.r;
+  return g;
+}
 
-  // (& and |, not && and ||: no branch in a vector loop)
-  KOKKOS_INLINE_FUNCTION bool frictional() const { return (mu > 0.0) & ((k_t > 0.0) | (eta_t > 0.0)); }
-  // contact at r_i + r_j, nothing beyond
-  KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const { return ri + rj; }
+// The spring-dashpot contact with Coulomb slip, of one pair's coefficients at this step (the
+// rule above): every output but the elastic energies, which the law adds (its springs' shape).
+struct SpringDashpot {
+  double k_n, eta_n, k_t, eta_t, mu;
+  bool frictional;
 
   // Written without branches on the pair (every value is computed, the separated and sliding
   // cases are selected at the end) so that a loop over pairs vectorizes (kernels/forces.hpp);
   // a selected value is the same arithmetic as a branch would do, bit for bit.
-  KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, double dt) const {
+  KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, const ContactGeometry& g, double dt) const {
     ContactOutput out;
-    const double rsum = in.ri + in.rj;
-    const double r2 = in.dx * in.dx + in.dy * in.dy;
-    const bool touching = r2 < rsum * rsum;
-    const double r = kmath::sqrt(r2);
-    const double inv_r = 1.0 / r;
-    const double nx = in.dx * inv_r, ny = in.dy * inv_r;  // from j to i
-    const double xi = rsum - r;
+    const bool touching = g.touching;
+    const double nx = g.nx, ny = g.ny, xi = g.xi;
     // velocity of i's contact point relative to j's: dv - (ri wi + rj wj) t, t = z x n
     const double wsum = in.ri * in.wi + in.rj * in.wj;
     const double vcx = in.dvx + wsum * ny;
@@ -83,7 +87,7 @@ struct ContactLaw {
     double fx = fn * nx, fy = fn * ny;
     // friction, computed for every law and kept only by a frictional one (a branch here would
     // stop the vector loop)
-    const bool fr = frictional();
+    const bool fr = frictional;
     const double vcn = vcx * nx + vcy * ny;
     const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny;
     double sx = in.sx + vtx * dt, sy = in.sy + vty * dt;
@@ -128,6 +132,22 @@ struct ContactLaw {
     out.diss_normal = touching ? diss_n : 0.0;
     out.diss_tangential = touching ? (fr ? diss_t : 0.0) : e_old;
     out.diss_sliding = out.sliding ? diss_t : 0.0;
+    return out;
+  }
+};
+
+// The paper's law: constant coefficients, the springs' energies k xi^2 / 2 and k_t |s|^2 / 2.
+struct HookeLaw {
+  double k_n = 0, eta_n = 0, k_t = 0, eta_t = 0, mu = 0;
+
+  // (& and |, not && and ||: no branch in a vector loop)
+  KOKKOS_INLINE_FUNCTION bool frictional() const { return (mu > 0.0) & ((k_t > 0.0) | (eta_t > 0.0)); }
+  // contact at r_i + r_j, nothing beyond
+  KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const { return ri + rj; }
+
+  KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, double dt) const {
+    const SpringDashpot law{k_n, eta_n, k_t, eta_t, mu, frictional()};
+    ContactOutput out = law.evaluate(in, contact_geometry(in), dt);
     // the springs' energies, of the selected values (+0 when separated)
     out.elastic_normal = 0.5 * k_n * out.xi * out.xi;
     out.elastic_tangential = 0.5 * k_t * (out.sx * out.sx + out.sy * out.sy);

@@ -50,7 +50,7 @@ constexpr double kMaxContactsPerDisk = 6.0;
 //               the contact radius R = d / 2, so R^2 / I = 2 / m whatever the diameter: the
 //               small species is no stiffer than the large), 2 without.
 // The tangential mode exists only for a frictional law (mu > 0 and k_t or eta_t > 0, as
-// ContactLaw::frictional). With z contacts per disk the largest eigenvalue of M^-1 K (and of
+// HookeLaw::frictional). With z contacts per disk the largest eigenvalue of M^-1 K (and of
 // M^-1 C) is at most z times the one contact's (Gershgorin on the contact-space matrix B B^T: a
 // contact's diagonal a, <= 2 (z - 1) neighbours sharing a disk, each coupling <= a / 2), so the
 // packing's bound is the one-contact bound of z k and z eta (z = `contacts`; 1: one contact).

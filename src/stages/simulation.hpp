@@ -61,7 +61,7 @@ class Simulation {
   explicit Simulation(const Params& p) : p_(p), run_(RunSettings::from(p)) {
     box_.L = p.system.box_length;
     box_.rate = run_.rate;
-    law_ = ContactLaw{p.contact.k_n, p.contact.eta_n, p.contact.k_t, p.contact.eta_t, p.contact.mu};
+    law_ = ContactModel::from(p.contact);
     iopt_ = run_.integrator();
     list_.skin = run_.skin;
     shape_list();
@@ -141,7 +141,7 @@ class Simulation {
       cells_.build(sys_.x, sys_.y);
     }
     lap(&StageTimes::binning);
-    list_.build(sys_, cells_, box_);
+    law_.visit([&](const auto& law) { list_.build(sys_, cells_, box_, law); });
     lap(&StageTimes::neighbors);
     history_.restore(sys_, list_);
     lap(&StageTimes::history);
@@ -213,7 +213,7 @@ class Simulation {
   NeighborList<ExecSpace>& neighbors() { return list_; }
   ContactHistory<ExecSpace>& history() { return history_; }
   Box& box() { return box_; }
-  const ContactLaw& law() const { return law_; }
+  const ContactModel& law() const { return law_; }
   std::int64_t step_count() const { return step_; }
   double strain() const { return strain_; }
   double time() const { return double(step_) * run_.dt; }
@@ -237,11 +237,12 @@ class Simulation {
   }
 
  private:
-  // Steepest descent on the normal spring energy (frictionless, no damping) with a capped
-  // displacement, until the largest overlap is below system.relax_overlap (in d_m) or after
-  // system.relax_steps iterations. Returns the iterations done.
+  // Steepest descent on the energy of a linear normal spring of k_n (frictionless, no damping,
+  // whatever the run's law: the same start for every law) with a capped displacement, until the
+  // largest overlap is below system.relax_overlap (in d_m) or after system.relax_steps iterations.
+  // Returns the iterations done.
   std::int64_t relax() {
-    const ContactLaw soft{p_.contact.k_n, 0.0, 0.0, 0.0, 0.0};
+    const HookeLaw soft{p_.contact.k_n, 0.0, 0.0, 0.0, 0.0};
     const double alpha = 0.1 / p_.contact.k_n, cap = 0.05 * p_.system.d_small;
     std::int64_t it = 0;
     rebuild();
@@ -271,7 +272,8 @@ class Simulation {
     // (between a floor, so that a still system does not select at every step, and the skin)
     const double ahead = kNearSteps * travel, floor = 1e-3 * run_.skin;
     const double adaptive = ahead < floor ? floor : ahead < run_.skin ? ahead : run_.skin;
-    list_.select_near(sys_, box_, near_fixed_ >= 0.0 ? near_fixed_ : adaptive);
+    const double margin = near_fixed_ >= 0.0 ? near_fixed_ : adaptive;
+    law_.visit([&](const auto& law) { list_.select_near(sys_, box_, margin, law); });
     lap(&StageTimes::neighbors);
     near_travel_ = 0.0;
     ++near_selections_;
@@ -298,7 +300,7 @@ class Simulation {
   CellList<ExecSpace> cells_;
   NeighborList<ExecSpace> list_;
   ContactHistory<ExecSpace> history_;
-  ContactLaw law_;
+  ContactModel law_;
   IntegratorOptions iopt_;
   EnergyBudget energy_;
   Rng rng_{1};  // the run's generator (initial state today); checkpointed

@@ -1,14 +1,21 @@
-// The contact law alone, on two disks: restitution and duration of a head-on collision, the
-// Coulomb cap, and action = reaction for the tangential force and the torques.
+// The contact law alone, on two disks: the contract of every law (physics/contact_law.hpp: +0 for a
+// separated pair without a spring, i-j symmetry bit for bit, nothing beyond the reach), then the
+// paper's law: restitution and duration of a head-on collision, the Coulomb cap, and action =
+// reaction for the tangential force and the torques.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <type_traits>
+#include <string>
+#include <vector>
 
 #include "physics/contact_law.hpp"
 
 namespace {
 using sheardem::ContactInput;
-using sheardem::ContactLaw;
+using sheardem::ContactOutput;
+using sheardem::HookeLaw;
 
 // k_n = eta_n = 0.02545..., the paper's values for e_n = 0.7, t_m = 1 (m = 1, m_eff = 1/2)
 double paper_kn() {
@@ -16,9 +23,150 @@ double paper_kn() {
   return 2.0 / a;
 }
 
+// ---- the contract, for every law ----
+
+// The laws under test, each in the variants a deck can give (frictional, frictionless, no
+// tangential spring, no dashpots).
+template <class Law>
+std::vector<Law> variants();
+template <>
+std::vector<HookeLaw> variants<HookeLaw>() {
+  const double k = paper_kn();
+  return {HookeLaw{k, k, k, k, 0.5}, HookeLaw{k, k, k, k, 0.0}, HookeLaw{k, k, 0.0, k, 0.5},
+          HookeLaw{k, 0.0, 2 * k, 0.0, 1.0}};
+}
+
+// A random pair: radii of the bidisperse range, velocities and spins of a fast sheared packing, a
+// spring in the tangent plane (or none), and the distance between the centres r.
+ContactInput random_pair(std::mt19937_64& g, double r, bool spring) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), rad(0.4, 0.6), angle(0.0, 2 * M_PI);
+  ContactInput in{};
+  const double a = angle(g);
+  in.dx = r * std::cos(a);
+  in.dy = r * std::sin(a);
+  in.ri = rad(g);
+  in.rj = rad(g);
+  in.dvx = 0.1 * u(g);
+  in.dvy = 0.1 * u(g);
+  in.wi = 0.2 * u(g);
+  in.wj = 0.2 * u(g);
+  if (spring) {  // along the tangent: s = c (-n_y, n_x)
+    const double c = 1e-3 * u(g);
+    in.sx = -c * std::sin(a);
+    in.sy = c * std::cos(a);
+  }
+  return in;
+}
+
+// The pair moved along its direction to the distance r; with at_least, then nudged out until
+// dx^2 + dy^2 >= r^2 as the laws compute it (r itself may round to just inside).
+void place(ContactInput& in, double r, bool at_least = false) {
+  const double len = std::hypot(in.dx, in.dy);
+  in.dx *= r / len;
+  in.dy *= r / len;
+  while (at_least && in.dx * in.dx + in.dy * in.dy < r * r) {
+    in.dx = std::nextafter(in.dx, in.dx > 0 ? 2 * r : -2 * r);
+    in.dy = std::nextafter(in.dy, in.dy > 0 ? 2 * r : -2 * r);
+  }
+}
+
+std::string what(const ContactInput& in) {
+  return "pair dx " + std::to_string(in.dx) + " dy " + std::to_string(in.dy) + " ri " + std::to_string(in.ri) +
+         " rj " + std::to_string(in.rj);
+}
+
+template <class Law>
+class LawContract : public ::testing::Test {};
+using Laws = ::testing::Types<HookeLaw>;
+TYPED_TEST_SUITE(LawContract, Laws);
+
+// (b) Separated (at the reach or beyond) with no spring: +0.0 in every output of the table, every
+// bool false, whatever the velocities, spins and dt.
+TYPED_TEST(LawContract, SeparatedWithoutSpringGivesPositiveZeroEverywhere) {
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> beyond(0.0, 0.5), dt(0.0, 0.05);
+  for (const auto& law : variants<TypeParam>()) {
+    for (int n = 0; n < 2000; ++n) {
+      ContactInput in = random_pair(g, 1.0, false);
+      const double gap = n % 4 == 0 ? 0.0 : beyond(g);
+      place(in, law.reach(in.ri, in.rj) * (1 + gap), true);  // (gap 0: at the reach, the first distance apart)
+      if (n % 2 == 1) in.sx = in.sy = -0.0;  // a cleared spring may be -0: still no spring
+      const ContactOutput out = law.evaluate(in, dt(g));
+#define SHEARDEM_EXPECT_ZERO(member, type, role, slot)                                                  \
+  if constexpr (std::is_same<type, bool>::value) {                                                     \
+    EXPECT_FALSE(out.member) << #member << ", " << what(in);                                           \
+  } else {                                                                                             \
+    EXPECT_TRUE(out.member == 0.0 && !std::signbit(out.member)) << #member << " = " << out.member << ", " \
+                                                                << what(in);                           \
+  }
+      SHEARDEM_PAIR_OUTPUTS(SHEARDEM_EXPECT_ZERO)
+#undef SHEARDEM_EXPECT_ZERO
+    }
+  }
+}
+
+// (d) i and j swapped, the spring negated: forces and springs negate, the torques swap, every
+// other output is the same, bit for bit (touching or not, sticking or sliding, with and without a
+// spring).
+TYPED_TEST(LawContract, SwappingTheDisksIsNewtonsThirdLawBitForBit) {
+  std::mt19937_64 g(12);
+  std::uniform_real_distribution<double> depth(-0.05, 0.2);
+  int touching = 0, sliding = 0;
+  for (const auto& law : variants<TypeParam>()) {
+    for (int n = 0; n < 2000; ++n) {
+      ContactInput ij = random_pair(g, 1.0, n % 3 != 0);
+      place(ij, law.reach(ij.ri, ij.rj) * (1 - depth(g)));
+      const ContactInput ji{-ij.dx, -ij.dy, ij.rj, ij.ri, -ij.dvx, -ij.dvy, ij.wj, ij.wi, -ij.sx, -ij.sy};
+      const ContactOutput a = law.evaluate(ij, 4e-3), b = law.evaluate(ji, 4e-3);
+      touching += a.touching;
+      sliding += a.sliding;
+      EXPECT_EQ(a.ti, b.tj) << what(ij);
+      EXPECT_EQ(a.tj, b.ti) << what(ij);
+#define SHEARDEM_EXPECT_SYMMETRIC(member, type, role, slot) SHEARDEM_SYMMETRIC_##role(member)
+#define SHEARDEM_SYMMETRIC_force(m) EXPECT_EQ(a.m, -b.m) << #m << ", " << what(ij);
+#define SHEARDEM_SYMMETRIC_spring(m) EXPECT_EQ(a.m, -b.m) << #m << ", " << what(ij);
+#define SHEARDEM_SYMMETRIC_torque(m)
+#define SHEARDEM_SYMMETRIC_state(m) EXPECT_EQ(a.m, b.m) << #m << ", " << what(ij);
+#define SHEARDEM_SYMMETRIC_budget(m) EXPECT_EQ(a.m, b.m) << #m << ", " << what(ij);
+#define SHEARDEM_SYMMETRIC_instant(m) EXPECT_EQ(a.m, b.m) << #m << ", " << what(ij);
+      SHEARDEM_PAIR_OUTPUTS(SHEARDEM_EXPECT_SYMMETRIC)
+#undef SHEARDEM_EXPECT_SYMMETRIC
+    }
+  }
+  EXPECT_GT(touching, 1000);  // both cases seen
+  EXPECT_GT(sliding, 100);
+}
+
+// (c) Nothing acts beyond the reach: on a ray of distances through it (no spring), a pair is
+// touching exactly below it, and every output is zero at and beyond it.
+TYPED_TEST(LawContract, ActsUpToItsReachAndNotBeyond) {
+  std::mt19937_64 g(13);
+  for (const auto& law : variants<TypeParam>()) {
+    for (int n = 0; n < 200; ++n) {
+      const ContactInput unit = random_pair(g, 1.0, false);  // (the direction)
+      const double reach = law.reach(unit.ri, unit.rj);
+      for (double f : {0.5, 0.9, 0.999, 1.0 - 1e-12, 1.0, 1.0 + 1e-12, 1.01, 2.0}) {
+        ContactInput in = unit;
+        place(in, reach * f);
+        const bool inside = in.dx * in.dx + in.dy * in.dy < reach * reach;
+        const ContactOutput out = law.evaluate(in, 4e-3);
+        EXPECT_EQ(out.touching, inside) << "r / reach " << std::hypot(in.dx, in.dy) / reach << ", " << what(in);
+        if (inside && f < 1.0) {
+          EXPECT_GT(std::fabs(out.fn), 0.0) << what(in);
+        }
+        if (!inside) {
+          EXPECT_EQ(std::fabs(out.fx) + std::fabs(out.fy) + std::fabs(out.ti), 0.0) << what(in);
+        }
+      }
+    }
+  }
+}
+
+// ---- the paper's law ----
+
 // Integrate two equal disks (m = 1) along x through a head-on collision with velocity Verlet
 // (forces from half-step velocities, as the simulator does); returns (restitution, duration).
-std::pair<double, double> head_on(const ContactLaw& law, double dt) {
+std::pair<double, double> head_on(const HookeLaw& law, double dt) {
   double x1 = -0.5005, x2 = 0.5005, v1 = 0.01, v2 = -0.01;  // d = 1, starts just apart
   double f1 = 0, f2 = 0, t_in = -1, t_out = -1, t = 0;
   for (int step = 0; step < 10000000; ++step) {
@@ -42,9 +190,9 @@ std::pair<double, double> head_on(const ContactLaw& law, double dt) {
   return {(v2 - v1) / 0.02, t_out - t_in};
 }
 
-TEST(ContactLaw, HeadOnRestitutionAndDuration) {
+TEST(HookeLaw, HeadOnRestitutionAndDuration) {
   const double k = paper_kn();
-  const ContactLaw law{k, k, k, k, 0.5};
+  const HookeLaw law{k, k, k, k, 0.5};
   const auto [e, tc] = head_on(law, 4e-3);
   EXPECT_NEAR(e, 0.7, 1e-3);
   // duration pi / sqrt(2k/m - (eta/m)^2) of the damped oscillator with m_eff = 1/2
@@ -52,9 +200,9 @@ TEST(ContactLaw, HeadOnRestitutionAndDuration) {
   EXPECT_NEAR(tc, M_PI / omega, 2 * 4e-3);
 }
 
-TEST(ContactLaw, CoulombCapAndSliding) {
+TEST(HookeLaw, CoulombCapAndSliding) {
   const double k = paper_kn();
-  const ContactLaw law{k, k, k, k, 0.5};
+  const HookeLaw law{k, k, k, k, 0.5};
   // overlapping pair (xi = 0.01), large tangential velocity: must slide at |f_t| = mu |f_n|
   ContactInput in{0.99, 0.0, 0.5, 0.5, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0};
   const auto out = law.evaluate(in, 4e-3);
@@ -73,9 +221,9 @@ TEST(ContactLaw, CoulombCapAndSliding) {
   EXPECT_NEAR(o2.fy, -k * (1e-4 * 4e-3) - k * 1e-4, 1e-18);
 }
 
-TEST(ContactLaw, ActionReactionAndTorques) {
+TEST(HookeLaw, ActionReactionAndTorques) {
   const double k = paper_kn();
-  const ContactLaw law{k, k, k, k, 0.5};
+  const HookeLaw law{k, k, k, k, 0.5};
   ContactInput ij{0.6, 0.7, 0.45, 0.55, 0.003, -0.002, 0.01, -0.02, 1e-4, -2e-4};
   // project the spring onto the tangent so both sides start from the same contact state
   const double r = std::hypot(ij.dx, ij.dy), nx = ij.dx / r, ny = ij.dy / r;
@@ -102,7 +250,7 @@ struct Oblique {
 
 Oblique oblique(double vt, double dt) {
   const double k = paper_kn();
-  const ContactLaw law{k, k, k, k, 0.5};
+  const HookeLaw law{k, k, k, k, 0.5};
   const double r = 0.5, inertia = 1.0 / 8.0;  // m = 1, d = 1
   double x1 = -0.5001, y1 = 0, x2 = 0.5001, y2 = 0;
   double u1 = 0.01, v1 = vt, u2 = -0.01, v2 = -vt, w1 = 0, w2 = 0;
@@ -128,7 +276,7 @@ Oblique oblique(double vt, double dt) {
   return {e0 - e1, diss, double(slid) / steps, w1, w2};
 }
 
-TEST(ContactLaw, ObliqueCollisionsStickOrSlideAndConserveEnergy) {
+TEST(HookeLaw, ObliqueCollisionsStickOrSlideAndConserveEnergy) {
   const Oblique grazing = oblique(0.05, 4e-3), steep = oblique(1e-4, 4e-3);
   EXPECT_GT(grazing.slid_fraction, 0.5);
   EXPECT_LT(steep.slid_fraction, 0.2);
@@ -140,9 +288,9 @@ TEST(ContactLaw, ObliqueCollisionsStickOrSlideAndConserveEnergy) {
   }
 }
 
-TEST(ContactLaw, FrictionlessHasNoTangentialForce) {
+TEST(HookeLaw, FrictionlessHasNoTangentialForce) {
   const double k = paper_kn();
-  const ContactLaw law{k, k, k, k, 0.0};
+  const HookeLaw law{k, k, k, k, 0.0};
   ContactInput in{0.99, 0.0, 0.5, 0.5, 0.0, 1.0, 0.3, 0.3, 0.0, 0.0};
   const auto out = law.evaluate(in, 4e-3);
   EXPECT_EQ(out.fy, 0.0);

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <variant>
 
 #include "support/fixtures.hpp"
 
@@ -41,7 +42,7 @@ TEST(Integrator, ForwardThenBackwardReturnsEveryDisk) {
   p.contact.mu = 0.0;                       // no friction: no springs, no history
   Simulation<Exec> sim(p);
   ASSERT_FALSE(sim.law().frictional());
-  ASSERT_EQ(sim.law().eta_n, 0.0);
+  ASSERT_EQ(std::get<HookeLaw>(sim.law().law).eta_n, 0.0);
   sim.initialize();  // unrelaxed random disks: overlaps everywhere, so the forces do work
 
   // random velocities and spins (spins are free here, yet must come back too)

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <variant>
 #include <string>
 
 #include "stages/timeseries_row.hpp"
@@ -25,7 +26,7 @@ struct HostSums {
   std::vector<double> fx, fy, torque;
 };
 
-HostSums host_pair_sum(const HostParticles& h, const Box& b, const ContactLaw& law, double dt, double mass) {
+HostSums host_pair_sum(const HostParticles& h, const Box& b, const HookeLaw& law, double dt, double mass) {
   const int n = int(h.x.size());
   HostSums s;
   s.fx.assign(n, 0.0);
@@ -103,7 +104,7 @@ TEST(Virial, ReportedStressEqualsHostPairSumAcrossTheLeesEdwardsBoundary) {
   compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions::step(p.run.dt, 0.0, false, true));
   const Totals t = reduce_totals(sim.system());
 
-  const HostSums s = host_pair_sum(h, sim.box(), sim.law(), p.run.dt, sim.system().mass);
+  const HostSums s = host_pair_sum(h, sim.box(), std::get<HookeLaw>(sim.law().law), p.run.dt, sim.system().mass);
   ASSERT_GT(s.contacts, n);  // dense: more than one contact per disk
   ASSERT_GT(s.across_boundary, 10) << "the configuration must load pairs across the sheared boundary";
   EXPECT_EQ(t.contacts, double(s.contacts));

@@ -21,7 +21,7 @@ using namespace sheardem;
 // 20 + window steps over its size at step 20 (after the first kicks' transient), or, once it
 // passed 1e3 times that (the contact still closed, the slip far below the Coulomb cap), then.
 enum class Mode { normal, tangential };
-double growth(const ContactLaw& law, double dt, Mode mode, int window = 600) {
+double growth(const HookeLaw& law, double dt, Mode mode, int window = 600) {
   const double d = 2.0 / 2.4, r = 0.5 * d, xi0 = 0.05, preload = law.k_n * xi0;
   IntegratorOptions opt;
   opt.dt = dt;
@@ -69,9 +69,9 @@ double growth(const ContactLaw& law, double dt, Mode mode, int window = 600) {
   return now / first;
 }
 
-ContactLaw law_of(const Params& p) {
+HookeLaw law_of(const Params& p) {
   const ContactParams& c = p.contact;
-  return ContactLaw{c.k_n, c.eta_n, c.k_t, c.eta_t, c.mu};
+  return HookeLaw{c.k_n, c.eta_n, c.k_t, c.eta_t, c.mu};
 }
 
 // The one-contact bound of each mode (contacts = 1), and the mode alone in the law.
@@ -87,7 +87,7 @@ TEST_P(OneContact, StableJustBelowTheBoundUnstableJustAbove) {
   const ModeCase m = GetParam();
   const Params p = parse_deck(m.toml, "<test deck>");
   const ContactParams& c = p.contact;
-  ContactLaw law = law_of(p);
+  HookeLaw law = law_of(p);
   double bound;
   if (m.mode == Mode::normal) {
     law.mu = 0.0;  // the normal mode alone
