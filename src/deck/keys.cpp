@@ -112,6 +112,7 @@ bool steps_given(const Params& p) { return p.run.given_steps; }
 bool mu_c_given(const Params& p) { return p.theory.mu_c_from.empty(); }
 bool mu_c_from_given(const Params& p) { return !p.theory.mu_c_from.empty(); }
 bool closure_given(const Params& p) { return p.theory.closure == "given"; }
+bool hertz_law(const Params& p) { return p.contact.law == "hertz"; }
 
 constexpr std::string_view kRestitution = "normal restitution coefficient, 0 < e_n < 1";
 constexpr std::string_view kTimeUnit = "time unit eta_n / k_n (everything else is in units of it)";
@@ -136,7 +137,7 @@ SectionKeys system_keys() {
 SectionKeys contact_keys() {
   using C = ContactParams;
   // The normal spring is (e_n, t_m) or (k_n, eta_n): the given pair is an input, the other derived.
-  return Table<C>(&Params::contact, "contact", "linear spring-dashpot with Coulomb friction; masses m = 1")
+  return Table<C>(&Params::contact, "contact", "contact law (linear or Hertz-Mindlin) with Coulomb friction; masses m = 1")
       .real("e_n", &C::e_n, open(0, 1), kRestitution, restitution_given)
       .real("t_m", &C::t_m, above(0), kTimeUnit, restitution_given)
       .real("k_n", &C::k_n, above(0), kStiffness, stiffness_given)
@@ -145,12 +146,17 @@ SectionKeys contact_keys() {
       .real("etat_over_etan", &C::etat_over_etan, closed(0, 10), "tangential / normal damping, 0..10")
       .real("mu", &C::mu, closed(0, 10), "Coulomb friction coefficient, 0..10 (0: frictionless)")
       .boolean("rotation", &C::rotation, "integrate the disks' spins")
+      .text("law", &C::law, {"hooke", "hertz"}, "\"hooke\" (linear spring-dashpot) or \"hertz\" (Hertz-Mindlin, Tsuji damping)")
+      .real("hertz_overlap", &C::hertz_overlap, left_open(0, 0.5),
+            "hertz: overlap in d_m at which two mean disks have the secant stiffness k_n", hertz_law)
       .derived("k_n", &C::k_n, kStiffness, restitution_given)
       .derived("eta_n", &C::eta_n, kDamping, restitution_given)
       .derived("e_n", &C::e_n, kRestitution, stiffness_given)
       .derived("t_m", &C::t_m, kTimeUnit, stiffness_given)
       .derived("k_t", &C::k_t, "tangential spring constant kt_over_kn * k_n, in m / t_m^2")
       .derived("eta_t", &C::eta_t, "tangential damping etat_over_etan * eta_n, in m / t_m")
+      .derived("k_hertz", &C::k_hertz, "hertz: k_n / sqrt(hertz_overlap / 4), F_n = k_hertz sqrt(R_eff xi) xi", hertz_law)
+      .derived("alpha_tsuji", &C::alpha_tsuji, "hertz: Tsuji's damping factor of e_n", hertz_law)
       .done();
 }
 

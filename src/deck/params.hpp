@@ -28,8 +28,11 @@ struct ContactParams {
   double etat_over_etan = 1.0;// eta_t / eta_n (paper: 1)
   double mu = 0.5;          // Coulomb friction coefficient; 0 = frictionless
   bool rotation = true;     // integrate spins
+  std::string law = "hooke";   // "hooke" (linear, the paper's) or "hertz" (Hertz-Mindlin, Tsuji damping)
+  double hertz_overlap = 0.01; // hertz: the overlap (in d_m) where two mean disks have the stiffness k_n
   // derived
   double k_t = 0, eta_t = 0;
+  double k_hertz = 0, alpha_tsuji = 0;  // hertz: F_n = k_hertz sqrt(R_eff xi) xi; Tsuji's alpha(e_n)
   bool given_stiffness = false;  // true when the deck gave (k_n, eta_n)
 };
 

@@ -13,6 +13,7 @@
 #include "core/constants.hpp"
 #include "core/spectrum_grid.hpp"
 #include "deck/deck.hpp"
+#include "physics/hertz_parameters.hpp"
 #include "physics/packing.hpp"
 #include "physics/spring_dashpot.hpp"
 
@@ -76,13 +77,26 @@ void contact_rules(const Section& s, Params& p) {
   }
   c.k_t = c.kt_over_kn * c.k_n;
   c.eta_t = c.etat_over_etan * c.eta_n;
+  // Hertz-Mindlin (physics/hertz_parameters.hpp): k_n at the reference overlap, Tsuji's alpha of e_n
+  if (c.law != "hertz") {
+    if (s.has("hertz_overlap"))
+      s.fail("hertz_overlap", fmt::format("is used by law = \"hertz\" only (law = \"{}\")", c.law),
+             "law = \"hertz\" with hertz_overlap, or no hertz_overlap");
+    return;
+  }
+  c.k_hertz = hertz_constant(c.k_n, c.hertz_overlap);
+  c.alpha_tsuji = tsuji_alpha(c.e_n);
+  require_positive_finite(s, "hertz_overlap", "k_hertz", c.k_hertz);
 }
 
 void run_rules(const Section& s, const Section& shear, Params& p) {
   RunParams& r = p.run;
   const ContactParams& c = p.contact;
   const double rate = p.shear.rate;
-  r.dt_max = stability_dt(c.k_n, c.eta_n, c.k_t, c.eta_t, c.mu, c.rotation);
+  r.dt_max = c.law == "hertz" ? hertz_stability_dt(c.k_hertz, tsuji_damping(c.alpha_tsuji, c.k_hertz), c.kt_over_kn,
+                                                   c.etat_over_etan, c.mu, c.rotation, p.system.d_small,
+                                                   p.system.d_large)
+                               : stability_dt(c.k_n, c.eta_n, c.k_t, c.eta_t, c.mu, c.rotation);
   if (!(std::isfinite(r.dt_max) && r.dt_max > 0))
     throw DeckError(fmt::format("{}: [contact]: the stability bound dt_max = {} is not a positive "
                                 "finite number; check k_n, eta_n, kt_over_kn",

@@ -4,12 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace sheardem {
 
 std::string lammps_input(const Params& p, const LammpsRun& r) {
   const auto& s = p.system;
   const auto& c = p.contact;
+  if (c.law != "hooke")  // (the peer of a Hertz deck would be pair_style granular hertz/material: not written)
+    throw std::invalid_argument("sheardem: the LAMMPS peer input is written for contact.law = \"hooke\" only (this deck: \"" +
+                                c.law + "\")");
   // gran/hooke/history: F_n = k_n delta - m_eff gamma_n v_n, F_t = -(k_t s + m_eff gamma_t v_t):
   // equal masses m = 1 give m_eff = 1/2, so gamma = eta / m_eff.
   const double m_eff = 0.5;

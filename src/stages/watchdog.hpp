@@ -14,6 +14,7 @@
 #include <cmath>
 #include <string>
 
+#include "physics/hertz_parameters.hpp"
 #include "stages/simulation.hpp"
 #include "stages/timeseries_row.hpp"
 
@@ -34,7 +35,8 @@ constexpr double kEnergyFloor = 1e-4;
 // that the spring no longer describes (the reproduction runs' p / k_n <= 0.031 means mean overlaps
 // of ~1 % of d). A start left beyond it by the deck (relax_steps = 0) raises the bound to the
 // start's largest overlap: the dynamics, not the deck, must make a stop.
-constexpr double kOverlapBound = 1.0;
+// The Hertz law's dt_max holds up to this overlap (physics/hertz_parameters.hpp: the same constant).
+constexpr double kOverlapBound = kLargestOverlap;
 
 // The granular temperature / (k_n d_small^2). A pair meeting at T has a relative kinetic energy of
 // ~T, which a spring of k_n stores at an overlap of ~sqrt(2 T / k_n): at T = k_n d_small^2 the

@@ -11,10 +11,13 @@
 #include <vector>
 
 #include "physics/contact_law.hpp"
+#include "physics/hertz_law.hpp"
+#include "physics/hertz_parameters.hpp"
 
 namespace {
 using sheardem::ContactInput;
 using sheardem::ContactOutput;
+using sheardem::HertzLaw;
 using sheardem::HookeLaw;
 
 // k_n = eta_n = 0.02545..., the paper's values for e_n = 0.7, t_m = 1 (m = 1, m_eff = 1/2)
@@ -34,6 +37,12 @@ std::vector<HookeLaw> variants<HookeLaw>() {
   const double k = paper_kn();
   return {HookeLaw{k, k, k, k, 0.5}, HookeLaw{k, k, k, k, 0.0}, HookeLaw{k, k, 0.0, k, 0.5},
           HookeLaw{k, 0.0, 2 * k, 0.0, 1.0}};
+}
+template <>
+std::vector<HertzLaw> variants<HertzLaw>() {
+  const double kh = sheardem::hertz_constant(paper_kn(), 0.01), c = sheardem::tsuji_damping(sheardem::tsuji_alpha(0.7), kh);
+  return {HertzLaw{kh, c, 1.0, 1.0, 0.5}, HertzLaw{kh, c, 1.0, 1.0, 0.0}, HertzLaw{kh, c, 0.0, 1.0, 0.5},
+          HertzLaw{kh, 0.0, 2.0, 0.0, 1.0}};
 }
 
 // A random pair: radii of the bidisperse range, velocities and spins of a fast sheared packing, a
@@ -77,7 +86,7 @@ std::string what(const ContactInput& in) {
 
 template <class Law>
 class LawContract : public ::testing::Test {};
-using Laws = ::testing::Types<HookeLaw>;
+using Laws = ::testing::Types<HookeLaw, HertzLaw>;
 TYPED_TEST_SUITE(LawContract, Laws);
 
 // (b) Separated (at the reach or beyond) with no spring: +0.0 in every output of the table, every
@@ -295,5 +304,39 @@ TEST(HookeLaw, FrictionlessHasNoTangentialForce) {
   const auto out = law.evaluate(in, 4e-3);
   EXPECT_EQ(out.fy, 0.0);
   EXPECT_EQ(out.ti, 0.0);
+}
+}  // namespace
+
+// ---- the Hertz-Mindlin law (physics/hertz_law.hpp) ----
+namespace {
+// Two disks (radii 0.4 and 0.6, m = 1) through a head-on collision without damping, velocity
+// Verlet as the simulator: the contact time of the closed form (tests/physics/test_hertz_collision
+// has the derivation), restitution 1, and kinetic + the law's elastic energy (2/5) k a xi^2
+// conserved at every step to the integrator's O(dt^2).
+TEST(HertzLaw, UndampedCollisionConservesTheLawsEnergyAndTakesTheHertzTime) {
+  const HertzLaw law{0.5, 0.0, 1.0, 0.0, 0.5};
+  const double ri = 0.4, rj = 0.6, R = ri * rj / (ri + rj), v = 0.01, dt = 2e-3;
+  double x1 = -0.5005, x2 = 0.5005, v1 = 0.5 * v, v2 = -0.5 * v, f1 = 0, t = 0, t_in = -1, worst = 0;
+  const double e0 = 0.25 * v * v;
+  for (int step = 0; step < 10000000; ++step) {
+    v1 += 0.5 * dt * f1;
+    v2 -= 0.5 * dt * f1;
+    x1 += v1 * dt;
+    x2 += v2 * dt;
+    t += dt;
+    const auto out = law.evaluate(ContactInput{x1 - x2, 0.0, ri, rj, v1 - v2, 0.0, 0.0, 0.0, 0.0, 0.0}, dt);
+    f1 = out.fx;
+    v1 += 0.5 * dt * f1;
+    v2 -= 0.5 * dt * f1;
+    if (out.touching && t_in < 0) t_in = t;
+    const double e = 0.5 * (v1 * v1 + v2 * v2) + out.elastic_normal;
+    worst = std::max(worst, std::fabs(e - e0) / e0);
+    if (!out.touching && t_in >= 0) break;
+  }
+  const double K = law.k_hertz * std::sqrt(R), xi_max = std::pow(5.0 * 0.5 * v * v / (4.0 * K), 0.4);
+  const double I = 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9);
+  EXPECT_NEAR(t - t_in, 2.0 * I * xi_max / v, 2 * dt);
+  EXPECT_NEAR(v2 - v1, v, 1e-6 * v);
+  EXPECT_LT(worst, 1e-4);
 }
 }  // namespace
