@@ -36,7 +36,7 @@ void compute_forces_as(const System<ExecSpace>& sys, const NeighborList<ExecSpac
   list.rows_current();
   compute_pair_forces<ExecSpace, Law, Cumulative, Instant>(sys, list, box, law, opt);
   list.rows_written();
-  gather_pair_forces(sys, list);
+  gather_pair_forces<ExecSpace, Models<Law>::torques>(sys, list);
   tail.launch();
 }
 

@@ -38,16 +38,18 @@ struct PairContext {
   KOKKOS_INLINE_FUNCTION Owner owner(int i) const { return Owner{x(i), y(i), vx(i), vy(i), 0.5 * d(i), w(i)}; }
 
   // Slot k of owner i: false when the pair is apart with no spring (most slots: nothing to do);
-  // otherwise the law's output, the spring stored back, `in` holding the pair's geometry.
+  // otherwise the law's output, the spring stored back, `in` holding the pair's geometry. (A scene
+  // without friction, Models<Law>::springs false, reads and writes no springs: they stay 0.)
   KOKKOS_INLINE_FUNCTION bool evaluate(int i, int k, int j, const Owner& o, ContactInput& in,
                                        ContactOutput& c) const {
+    constexpr bool springs = Models<Law>::springs;
     in.dx = o.x - x(j);
     in.dy = o.y - y(j);
     box.minimum_image(in.dx, in.dy);
     in.ri = o.r;
     in.rj = 0.5 * d(j);
-    in.sx = lsx(i, k);
-    in.sy = lsy(i, k);
+    in.sx = springs ? lsx(i, k) : 0.0;
+    in.sy = springs ? lsy(i, k) : 0.0;
     const double reach = law.reach(in.ri, in.rj);  // (beyond it with no spring: exact zeros)
     if (in.dx * in.dx + in.dy * in.dy >= reach * reach && in.sx == 0.0 && in.sy == 0.0) return false;
     // full velocities: peculiar parts plus the mean-flow difference rate * dy e_x
@@ -56,8 +58,10 @@ struct PairContext {
     in.wi = o.w;
     in.wj = w(j);
     c = law.evaluate(in, dt);
-    lsx(i, k) = c.sx;
-    lsy(i, k) = c.sy;
+    if constexpr (springs) {
+      lsx(i, k) = c.sx;
+      lsy(i, k) = c.sy;
+    }
     return true;
   }
 };
@@ -91,7 +95,7 @@ void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSp
           if (!c.touching) continue;
           f_x += c.fx;
           f_y += c.fy;
-          t += c.ti;
+          if constexpr (Models<Law>::torques) t += c.ti;
         }
         ctx.fx(i) = f_x;
         ctx.fy(i) = f_y;
@@ -100,8 +104,8 @@ void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSp
       });
 }
 
-// gather, pass 2: each particle adds the shares its owners left for it
-template <class ExecSpace>
+// gather, pass 2: each particle adds the shares its owners left for it (and, with Torques, theirs)
+template <class ExecSpace, bool Torques>
 void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) {
   auto fx = sys.fx;
   auto fy = sys.fy;
@@ -119,7 +123,7 @@ void gather_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpa
           const int i = nb(j, k), s = rev(j, k);
           f_x -= pfx(i, s);
           f_y -= pfy(i, s);
-          t += ptj(i, s);
+          if (Torques) t += ptj(i, s);
         }
         fx(j) = f_x;
         fy(j) = f_y;

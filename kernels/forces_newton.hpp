@@ -93,19 +93,30 @@ struct NewtonStripes {
     b.minimum_image(dx, dy);
   }
 
+  // The law of one pair from scalars (the loop below holds no ContactInput of its own: a struct
+  // in the body of an omp simd loop is kept in memory, one per lane, and g++ 12 then gives up on
+  // the loop where the law leaves some of its members unread)
+  static ContactOutput law_of(const Law& cl, double dx, double dy, double ri, double rj, double dvx, double dvy,
+                              double wi, double wj, double sx, double sy, double dt_) {
+    return cl.evaluate(ContactInput{dx, dy, ri, rj, dvx, dvy, wi, wj, sx, sy}, dt_);
+  }
+
+  // What the scene models (physics/contact_law.hpp, Modelled): springs read and written, torques
+  // stored and summed.
+  static constexpr bool springs = Models<Law>::springs, torques = Models<Law>::torques;
+
   // (a) slots [t0, t1): the law, results to the scratch (the columns of the table's tallied rows:
-  // pair_tallies.hpp). The budget's columns are written on every step: without them g++ 12 does
-  // not vectorize the loop (the law's sliding selects become branches once their other uses are
-  // dead; measured 2.3x slower).
+  // pair_tallies.hpp); the budget's only on the steps that keep it (Cumulative), the springs and
+  // torques only where the scene has them.
   void evaluate(const int t0, const int t1, const int row0) const {
     // locals, so that the loop's stores cannot be taken to change them
     const double *__restrict x_ = x, *__restrict y_ = y, *__restrict vx_ = vx, *__restrict vy_ = vy;
     const double *__restrict w_ = w, *__restrict ri_ = sri, *__restrict rj_ = srj;
     const int *__restrict si_ = si, *__restrict sj_ = sj;
-    double *__restrict ssx_ = ssx, *__restrict ssy_ = ssy;  // (read and written in place)
+    [[maybe_unused]] double *__restrict ssx_ = ssx, *__restrict ssy_ = ssy;  // (read and written in place)
     double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
-    double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
-    double *__restrict owork = out[slot::work] + row0;
+    [[maybe_unused]] double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
+    [[maybe_unused]] double *__restrict owork = out[slot::work] + row0;
 #define SHEARDEM_COLUMN(member) [[maybe_unused]] double* __restrict o_##member = out[slot::member] + row0;
 #define SHEARDEM_BUDGET_COLUMN(member, type, role, tally) SHEARDEM_PAIR_IF_BUDGET_##role(SHEARDEM_COLUMN(member))
 #define SHEARDEM_INSTANT_COLUMN(member, type, role, tally) SHEARDEM_PAIR_IF_INSTANT_##role(SHEARDEM_COLUMN(member))
@@ -120,28 +131,26 @@ struct NewtonStripes {
 #pragma omp simd
     for (int t = t0; t < t1; ++t) {
       const int i = si_[t], j = sj_[t];
-      ContactInput in;
-      separation(x_, y_, i, j, b, in.dx, in.dy);
-      in.ri = ri_[t];  // (0.5 d_i, 0.5 d_j: neighbor_list.hpp)
-      in.rj = rj_[t];
-      in.sx = ssx_[t];
-      in.sy = ssy_[t];
-      in.dvx = (vx_[i] - vx_[j]) + b.rate * in.dy;
-      in.dvy = vy_[i] - vy_[j];
-      in.wi = w_[i];
-      in.wj = w_[j];
-      const ContactOutput c = cl.evaluate(in, dt_);
-      const PairTerms p = PairTerms::of(in, c, dgamma_);
-      ssx_[t] = c.sx;
-      ssy_[t] = c.sy;
+      double dx, dy;
+      separation(x_, y_, i, j, b, dx, dy);
+      const double sx = springs ? ssx_[t] : 0.0, sy = springs ? ssy_[t] : 0.0;
+      // (radii 0.5 d_i, 0.5 d_j: neighbor_list.hpp)
+      const ContactOutput c = law_of(cl, dx, dy, ri_[t], rj_[t], (vx_[i] - vx_[j]) + b.rate * dy, vy_[i] - vy_[j],
+                                     w_[i], w_[j], sx, sy, dt_);
+      if constexpr (springs) {
+        ssx_[t] = c.sx;
+        ssy_[t] = c.sy;
+      }
       ofx[t - t0] = c.fx;
       ofy[t - t0] = c.fy;
-      oti[t - t0] = c.ti;
-      otj[t - t0] = c.tj;
-      owork[t - t0] = p.work;
+      oti[t - t0] = c.ti;  // (stored even where no torques are summed: without these uses of the
+      otj[t - t0] = c.tj;  //  capped tangential force g++ 12 makes the sliding selects branches)
+      if constexpr (Cumulative) {
+        owork[t - t0] = PairTerms::shear_work(dgamma_, dy, c.fx);
 #define SHEARDEM_STORE_BUDGET(member, type, role, tally) SHEARDEM_PAIR_IF_BUDGET_##role(o_##member[t - t0] = c.member;)
-      SHEARDEM_PAIR_OUTPUTS(SHEARDEM_STORE_BUDGET)
+        SHEARDEM_PAIR_OUTPUTS(SHEARDEM_STORE_BUDGET)
 #undef SHEARDEM_STORE_BUDGET
+      }
       if constexpr (Instant) {
 #define SHEARDEM_STORE_INSTANT(member, type, role, tally) \
   SHEARDEM_PAIR_IF_INSTANT_##role(o_##member[t - t0] = tally_value(c.member);)
@@ -162,17 +171,19 @@ struct NewtonStripes {
         const int j = sj[u], r = u + shift;
         f_x += out[slot::fx][r];
         f_y += out[slot::fy][r];
-        t += out[slot::ti][r];
         fx(j) -= out[slot::fx][r];
         fy(j) -= out[slot::fy][r];
-        tq(j) += out[slot::tj][r];
+        if constexpr (torques) {
+          t += out[slot::ti][r];
+          tq(j) += out[slot::tj][r];
+        }
         const PairTerms pt = terms(i, j, r);
         if constexpr (Instant) tally.add(pt);
         add_cumulative(pt, acc);
       }
       fx(i) += f_x;
       fy(i) += f_y;
-      tq(i) += t;
+      if constexpr (torques) tq(i) += t;
       tally.write_instant(i, ins);  // (the cumulative ones go to the stripe's sums)
     }
   }
@@ -186,39 +197,46 @@ struct NewtonStripes {
   // and only add, so none is -0).
   void sum_flat(const int t0, const int t1, const int row0, double (&acc)[tally::n_cumulative]) const {
     const int *__restrict si_ = si, *__restrict sj_ = sj;
-    double *__restrict fx_ = fx.data(), *__restrict fy_ = fy.data(), *__restrict tq_ = tq.data();
+    double *__restrict fx_ = fx.data(), *__restrict fy_ = fy.data();
+    [[maybe_unused]] double* __restrict tq_ = tq.data();
     const double *__restrict ofx = out[slot::fx] + row0, *__restrict ofy = out[slot::fy] + row0;
-    const double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
-    double base_x = 0.0, base_y = 0.0, base_t = 0.0, sum_x = 0.0, sum_y = 0.0, sum_t = 0.0;
+    [[maybe_unused]] const double *__restrict oti = out[slot::ti] + row0, *__restrict otj = out[slot::tj] + row0;
+    double base_x = 0.0, base_y = 0.0, sum_x = 0.0, sum_y = 0.0;
+    [[maybe_unused]] double base_t = 0.0, sum_t = 0.0;
     int prev = -1;
     for (int u = t0; u < t1; ++u) {
       const int i = si_[u], j = sj_[u], r = u - t0;
       const bool first = i != prev;
       prev = i;
-      const double fxi = fx_[i], fyi = fy_[i], tqi = tq_[i];
+      const double fxi = fx_[i], fyi = fy_[i];
       base_x = first ? fxi : base_x;
       base_y = first ? fyi : base_y;
-      base_t = first ? tqi : base_t;
       sum_x = (first ? 0.0 : sum_x) + ofx[r];
       sum_y = (first ? 0.0 : sum_y) + ofy[r];
-      sum_t = (first ? 0.0 : sum_t) + oti[r];
       fx_[i] = base_x + sum_x;
       fy_[i] = base_y + sum_y;
-      tq_[i] = base_t + sum_t;
       fx_[j] -= ofx[r];
       fy_[j] -= ofy[r];
-      tq_[j] += otj[r];
-      add_cumulative(budget_terms(row0 + r), acc);
+      if constexpr (torques) {
+        const double tqi = tq_[i];
+        base_t = first ? tqi : base_t;
+        sum_t = (first ? 0.0 : sum_t) + oti[r];
+        tq_[i] = base_t + sum_t;
+        tq_[j] += otj[r];
+      }
+      if constexpr (Cumulative) add_cumulative(budget_terms(row0 + r), acc);
     }
   }
 
-  // scratch row u's budget terms (the rest zero)
+  // scratch row u's budget terms (the rest zero; all zero on a step without the budget)
   PairTerms budget_terms(int u) const {
     PairTerms p{};
-    p.work = out[slot::work][u];
+    if constexpr (Cumulative) {
+      p.work = out[slot::work][u];
 #define SHEARDEM_LOAD_BUDGET(member, type, role, tally) SHEARDEM_PAIR_IF_BUDGET_##role(p.c.member = out[slot::member][u];)
-    SHEARDEM_PAIR_OUTPUTS(SHEARDEM_LOAD_BUDGET)
+      SHEARDEM_PAIR_OUTPUTS(SHEARDEM_LOAD_BUDGET)
 #undef SHEARDEM_LOAD_BUDGET
+    }
     return p;
   }
 

@@ -43,8 +43,10 @@ struct PairTerms {
   double dx, dy;  // r_i - r_j (minimum image)
   double work;    // dgamma dy fx (shear work on the pair: subtracted)
   ContactOutput c;
+  // the shear work on the pair at this step's affine shift (both shapes' one formula)
+  KOKKOS_INLINE_FUNCTION static double shear_work(double dgamma, double dy, double fx) { return dgamma * dy * fx; }
   KOKKOS_INLINE_FUNCTION static PairTerms of(const ContactInput& in, const ContactOutput& c, double dgamma) {
-    return PairTerms{in.dx, in.dy, dgamma * in.dy * c.fx, c};
+    return PairTerms{in.dx, in.dy, shear_work(dgamma, in.dy, c.fx), c};
   }
 };
 

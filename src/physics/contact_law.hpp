@@ -73,49 +73,61 @@ struct SpringDashpot {
 
   // Written without branches on the pair (every value is computed, the separated and sliding
   // cases are selected at the end) so that a loop over pairs vectorizes (kernels/forces.hpp);
-  // a selected value is the same arithmetic as a branch would do, bit for bit.
+  // a selected value is the same arithmetic as a branch would do, bit for bit. Tangential = false
+  // (a scene without friction, Modelled below) leaves the tangential part out at compile time: its
+  // outputs are then the +0 that a law without a frictional part selects, bit for bit.
+  template <bool Tangential = true>
   KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, const ContactGeometry& g, double dt) const {
     ContactOutput out;
     const bool touching = g.touching;
     const double nx = g.nx, ny = g.ny, xi = g.xi;
-    // velocity of i's contact point relative to j's: dv - (ri wi + rj wj) t, t = z x n
-    const double wsum = in.ri * in.wi + in.rj * in.wj;
-    const double vcx = in.dvx + wsum * ny;
-    const double vcy = in.dvy - wsum * nx;
     const double vn = in.dvx * nx + in.dvy * ny;
     const double fn = k_n * xi - eta_n * vn;
     double fx = fn * nx, fy = fn * ny;
-    // friction, computed for every law and kept only by a frictional one (a branch here would
-    // stop the vector loop)
-    const bool fr = frictional;
-    const double vcn = vcx * nx + vcy * ny;
-    const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny;
-    double sx = in.sx + vtx * dt, sy = in.sy + vty * dt;
-    const double sn = sx * nx + sy * ny;
-    sx -= sn * nx;
-    sy -= sn * ny;
-    const double e_old = 0.5 * k_t * (in.sx * in.sx + in.sy * in.sy);
-    double ftx = -k_t * sx - eta_t * vtx, fty = -k_t * sy - eta_t * vty;
-    const double ft2 = ftx * ftx + fty * fty;
-    const double cap = mu * kmath::fabs(fn);
-    const bool sliding = fr & (ft2 > cap * cap);
-    // sliding: f_t scaled to magnitude mu |f_n|, the spring reset to what gives that force
-    const double scale = cap / kmath::sqrt(ft2);  // (used only when sliding)
-    const double ftx_s = ftx * scale, fty_s = fty * scale;
-    ftx = sliding ? ftx_s : ftx;
-    fty = sliding ? fty_s : fty;
-    const double kt = k_t > 0.0 ? k_t : 1.0;  // (k_t = 0: no spring to reset)
-    const double reset_x = -(ftx + eta_t * vtx) / kt, reset_y = -(fty + eta_t * vty) / kt;
-    sx = sliding & (k_t > 0.0) ? reset_x : sx;
-    sy = sliding & (k_t > 0.0) ? reset_y : sy;
-    // work done on the contact by the relative motion minus the change of spring energy
-    const double diss_t = -(ftx * vtx + fty * vty) * dt - (0.5 * k_t * (sx * sx + sy * sy) - e_old);
-    const double fx_t = fx + ftx, fy_t = fy + fty;  // (every arm of a select is a value: no
-    fx = fr ? fx_t : fx;                             //  arithmetic under a condition)
-    fy = fr ? fy_t : fy;
-    // torque on i from f_t at its contact point -ri n: (-ri n) x f_t; on j: (rj n) x (-f_t)
-    const double nxft = nx * fty - ny * ftx;
-    const double ti = -in.ri * nxft, tj = -in.rj * nxft;
+    bool fr = false, sliding = false;
+    double sx = 0.0, sy = 0.0, ti = 0.0, tj = 0.0, diss_t = 0.0, e_old = 0.0;
+    if constexpr (Tangential) {
+      // friction, computed for every law and kept only by a frictional one (a branch here would
+      // stop the vector loop)
+      fr = frictional;
+      // velocity of i's contact point relative to j's: dv - (ri wi + rj wj) t, t = z x n
+      const double wsum = in.ri * in.wi + in.rj * in.wj;
+      const double vcx = in.dvx + wsum * ny;
+      const double vcy = in.dvy - wsum * nx;
+      const double vcn = vcx * nx + vcy * ny;
+      const double vtx = vcx - vcn * nx, vty = vcy - vcn * ny;
+      sx = in.sx + vtx * dt;
+      sy = in.sy + vty * dt;
+      const double sn = sx * nx + sy * ny;
+      sx -= sn * nx;
+      sy -= sn * ny;
+      e_old = 0.5 * k_t * (in.sx * in.sx + in.sy * in.sy);
+      double ftx = -k_t * sx - eta_t * vtx, fty = -k_t * sy - eta_t * vty;
+      const double ft2 = ftx * ftx + fty * fty;
+      const double cap = mu * kmath::fabs(fn);
+      sliding = fr & (ft2 > cap * cap);
+      // sliding: f_t scaled to magnitude mu |f_n|, the spring reset to what gives that force
+      const double scale = cap / kmath::sqrt(ft2);  // (used only when sliding)
+      const double ftx_s = ftx * scale, fty_s = fty * scale;
+      ftx = sliding ? ftx_s : ftx;
+      fty = sliding ? fty_s : fty;
+      const double kt = k_t > 0.0 ? k_t : 1.0;  // (k_t = 0: no spring to reset)
+      const double reset_x = -(ftx + eta_t * vtx) / kt, reset_y = -(fty + eta_t * vty) / kt;
+      // (two selects, not one on `sliding & (k_t > 0.0)`: with a k_t that varies by pair, the
+      // Hertz law's, g++ 12 makes that conjunction a branch and stops vectorizing the loop)
+      const double keep_x = k_t > 0.0 ? reset_x : sx, keep_y = k_t > 0.0 ? reset_y : sy;
+      sx = sliding ? keep_x : sx;
+      sy = sliding ? keep_y : sy;
+      // work done on the contact by the relative motion minus the change of spring energy
+      diss_t = -(ftx * vtx + fty * vty) * dt - (0.5 * k_t * (sx * sx + sy * sy) - e_old);
+      const double fx_t = fx + ftx, fy_t = fy + fty;  // (every arm of a select is a value: no
+      fx = fr ? fx_t : fx;                             //  arithmetic under a condition)
+      fy = fr ? fy_t : fy;
+      // torque on i from f_t at its contact point -ri n: (-ri n) x f_t; on j: (rj n) x (-f_t)
+      const double nxft = nx * fty - ny * ftx;
+      ti = -in.ri * nxft;
+      tj = -in.rj * nxft;
+    }
     // separated: no force, the spring is cleared and its energy is lost
     out.touching = touching;
     out.sliding = touching & sliding;
@@ -145,14 +157,40 @@ struct HookeLaw {
   // contact at r_i + r_j, nothing beyond
   KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const { return ri + rj; }
 
+  template <bool Tangential = true>
   KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, double dt) const {
     const SpringDashpot law{k_n, eta_n, k_t, eta_t, mu, frictional()};
-    ContactOutput out = law.evaluate(in, contact_geometry(in), dt);
+    ContactOutput out = law.template evaluate<Tangential>(in, contact_geometry(in), dt);
     // the springs' energies, of the selected values (+0 when separated)
     out.elastic_normal = 0.5 * k_n * out.xi * out.xi;
     out.elastic_tangential = 0.5 * k_t * (out.sx * out.sx + out.sy * out.sy);
     return out;
   }
+};
+
+// What a scene models, fixed for a run and known at compile time, so that the kernels carry only
+// that (ContactModel::visit picks it from the deck): Friction = false (mu = 0, or no tangential
+// spring and dashpot) leaves the law's tangential part out, and the kernels read and write no
+// springs and sum no torques; Torques = false (contact.rotation = false: the spins never move)
+// sums no torques. Where the physics is the same the bits are (tests/physics/test_scene_cuts.cpp);
+// the torques of a scene without rotation stay 0.
+template <class L, bool Friction, bool Torques>
+struct Modelled {
+  L law;
+  KOKKOS_INLINE_FUNCTION bool frictional() const { return Friction & law.frictional(); }
+  KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const { return law.reach(ri, rj); }
+  KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, double dt) const {
+    return law.template evaluate<Friction>(in, dt);
+  }
+};
+// What the kernels keep for a law: springs and torques (all, for a law not wrapped).
+template <class Law>
+struct Models {
+  static constexpr bool springs = true, torques = true;
+};
+template <class L, bool Friction, bool Torques>
+struct Models<Modelled<L, Friction, Torques>> {
+  static constexpr bool springs = Friction, torques = Friction && Torques;
 };
 
 }  // namespace sheardem

@@ -32,6 +32,7 @@ struct HertzLaw {
   // contact at r_i + r_j, nothing beyond
   KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const { return ri + rj; }
 
+  template <bool Tangential = true>
   KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput& in, double dt) const {
     const ContactGeometry g = contact_geometry(in);
     const double r_eff = in.ri * in.rj / (in.ri + in.rj);
@@ -39,7 +40,7 @@ struct HertzLaw {
     const double a = kmath::sqrt(r_eff * xi);  // the contact radius
     const double k_n = k_hertz * a, eta_n = damping * kmath::sqrt(a);
     const SpringDashpot law{k_n, eta_n, kt_over_kn * k_n, etat_over_etan * eta_n, mu, frictional()};
-    ContactOutput out = law.evaluate(in, g, dt);
+    ContactOutput out = law.template evaluate<Tangential>(in, g, dt);
     out.elastic_normal = 0.4 * k_n * out.xi * out.xi;
     out.elastic_tangential = 0.5 * law.k_t * (out.sx * out.sx + out.sy * out.sy);
     return out;

@@ -169,6 +169,11 @@ class Simulation {
   }
   ForceKernel force_kernel() const { return kernel_; }
 
+  // Whether the force kernels leave out what the deck does not model (physics/contact_model.hpp:
+  // no springs, tangential part or torques without friction, no torques without rotation; the
+  // default) or compute the whole law (a test compares the bits of both).
+  void cut_unmodelled(bool cut) { law_.cut = cut; }
+
   // The near slots' margin (kernels/neighbor_list.hpp; newton kernel): by default set at each
   // selection to kNearSteps times that step's travel bound (so a selection every ~kNearSteps
   // steps, whatever the rate); a test may fix it. Any margin gives the same bits (a test: 0

@@ -146,6 +146,34 @@ TYPED_TEST(LawContract, SwappingTheDisksIsNewtonsThirdLawBitForBit) {
   EXPECT_GT(sliding, 100);
 }
 
+// Modelled<Law, false, ...> (a scene without friction) calls evaluate<false>, the law without its
+// tangential part: for a law that has no frictional part it must give the same bits in every
+// output, touching or not (the pair has no spring then), and +0 when separated.
+TYPED_TEST(LawContract, WithoutTheTangentialPartAFrictionlessLawIsTheSameBitForBit) {
+  std::mt19937_64 g(14);
+  std::uniform_real_distribution<double> depth(-0.3, 0.2);
+  int frictionless = 0;
+  for (const auto& law : variants<TypeParam>()) {
+    if (law.frictional()) continue;
+    ++frictionless;
+    for (int n = 0; n < 2000; ++n) {
+      ContactInput in = random_pair(g, 1.0, false);
+      place(in, law.reach(in.ri, in.rj) * (1 - depth(g)));
+      const ContactOutput whole = law.evaluate(in, 4e-3), cut = law.template evaluate<false>(in, 4e-3);
+#define SHEARDEM_EXPECT_SAME(member, type, role, slot)                                                      \
+  if constexpr (std::is_same<type, bool>::value) {                                                         \
+    EXPECT_EQ(whole.member, cut.member) << #member << ", " << what(in);                                    \
+  } else {                                                                                                 \
+    EXPECT_EQ(std::signbit(whole.member), std::signbit(cut.member)) << #member << ", " << what(in);         \
+    EXPECT_EQ(whole.member, cut.member) << #member << ", " << what(in);                                    \
+  }
+      SHEARDEM_PAIR_OUTPUTS(SHEARDEM_EXPECT_SAME)
+#undef SHEARDEM_EXPECT_SAME
+    }
+  }
+  EXPECT_GT(frictionless, 0);
+}
+
 // (c) Nothing acts beyond the reach: on a ray of distances through it (no spring), a pair is
 // touching exactly below it, and every output is zero at and beyond it.
 TYPED_TEST(LawContract, ActsUpToItsReachAndNotBeyond) {

@@ -40,8 +40,7 @@ struct Digest {
 std::uint64_t digest(Simulation<Exec>& sim) {
   const HostParticles h = test::host_particles(sim);
   const std::size_t n = h.x.size();
-  std::vector<std::size_t> by_id(n);
-  for (std::size_t i = 0; i < n; ++i) by_id[std::size_t(h.id[i])] = i;
+  const std::vector<std::size_t> by_id = test::id_order(h);
   Digest d;
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = by_id[k];

@@ -148,14 +148,10 @@ double hertz_residual_over_work(double mu) {
                         std::to_string(mu) + "\n[shear]\nrate = 2.5e-3\n[run]\ndt = 0.02\nskin = 0.3\n");
   Simulation<Exec> sim(p);
   sim.initialize();
-  for (int s = 0; s < 4000; ++s) sim.step(s == 3999);  // strain 0.2
-  const Totals t = sim.record();
-  const auto& e = sim.energy();
-  const double kinetic = Simulation<Exec>::kinetic_energy(t), elastic = t.elastic_n + t.elastic_t;
-  const double residual = e.work - (kinetic - e.kinetic0) - (elastic - e.elastic0) - e.diss_normal - e.diss_tangential;
+  const test::Budget e = test::sheared_budget(sim, 4000);  // strain 0.2 (test_shear's scene)
   EXPECT_GT(e.work, 0.0);
   EXPECT_GT(e.diss_normal, 0.0);
-  return residual / e.work;
+  return e.residual / e.work;
 }
 
 TEST(HertzShear, EnergyBudgetCloses) {

@@ -50,16 +50,12 @@ TEST(Shear, EnergyBudgetCloses) {
   Params p = test::deck(std::string(kDense) + "[shear]\nrate = 2.5e-3\n");
   Simulation<Exec> sim(p);
   sim.initialize();
-  for (int s = 0; s < 4000; ++s) sim.step(s == 3999);  // strain 0.2
-  const Totals t = sim.record();
-  const auto& e = sim.energy();
-  const double kinetic = Simulation<Exec>::kinetic_energy(t), elastic = t.elastic_n + t.elastic_t;
-  const double residual = e.work - (kinetic - e.kinetic0) - (elastic - e.elastic0) - e.diss_normal - e.diss_tangential;
+  const test::Budget e = test::sheared_budget(sim, 4000);  // strain 0.2
   ASSERT_GT(e.work, 0.0);
   EXPECT_GT(e.diss_normal, 0.0);
   EXPECT_GT(e.diss_tangential, 0.0);
   // work = dissipation + change of kinetic and elastic energy, to 1e-3 of the work
-  EXPECT_LT(std::abs(residual), 1e-3 * e.work) << "work " << e.work << " residual " << residual;
+  EXPECT_LT(std::abs(e.residual), 1e-3 * e.work) << "work " << e.work << " residual " << e.residual;
 }
 
 TEST(Shear, MeanSpinIsHalfTheVorticityAndProfileIsLinear) {

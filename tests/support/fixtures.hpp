@@ -34,6 +34,29 @@ HostParticles host_particles(Simulation<Exec>& sim) {
   return host_copy(sim.system());
 }
 
+// Where each id sits in a host copy: h's index of id k at [k] (to compare runs in id order, so
+// that reordering does not enter).
+inline std::vector<std::size_t> id_order(const HostParticles& h) {
+  std::vector<std::size_t> at(h.x.size());
+  for (std::size_t i = 0; i < at.size(); ++i) at[std::size_t(h.id[i])] = i;
+  return at;
+}
+
+// The energy budget after `steps` steps from the start of shear, an output row at the last:
+// residual = work - change of kinetic and elastic energy - dissipation (normal, tangential).
+struct Budget {
+  double work = 0, diss_normal = 0, diss_tangential = 0, residual = 0;
+};
+template <class Exec>
+Budget sheared_budget(Simulation<Exec>& sim, int steps) {
+  for (int s = 0; s < steps; ++s) sim.step(s == steps - 1);
+  const Totals t = sim.record();
+  const auto& e = sim.energy();
+  const double kinetic = Simulation<Exec>::kinetic_energy(t), elastic = t.elastic_n + t.elastic_t;
+  return {e.work, e.diss_normal, e.diss_tangential,
+          e.work - (kinetic - e.kinetic0) - (elastic - e.elastic0) - e.diss_normal - e.diss_tangential};
+}
+
 // Run `steps` steps, averaging `record()` every `every` steps over the last `average` steps.
 struct Averages {
   double spin = 0, shear_stress = 0, pressure = 0, temperature = 0;
