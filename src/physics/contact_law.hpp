@@ -1,9 +1,12 @@
 // The contact laws' contract, and the law of the paper (Sec. II).
 //
 // A contact law is a small value type with
+//   template <bool Tangential = true>
 //   KOKKOS_INLINE_FUNCTION ContactOutput evaluate(const ContactInput&, double dt) const;
 //   KOKKOS_INLINE_FUNCTION double reach(double ri, double rj) const;
 //   KOKKOS_INLINE_FUNCTION bool frictional() const;
+// (evaluate<false>: the law without its tangential part, for a scene without friction, Modelled
+// below; for a law that is not frictional it gives evaluate<true>'s bits.)
 // that the force kernels (kernels/forces.hpp) call once per pair, in the slot of its owner
 // (kernels/neighbor_list.hpp), and that a test can call alone on two disks. Its contract, which
 // the kernels rely on and tests/kernels/test_contact_law.cpp checks for every law:
