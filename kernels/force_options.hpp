@@ -1,6 +1,7 @@
 // What a call of the force kernels asks for (kernels/forces.hpp): the step's options, the shape,
 // and what runs right after the forces.
 #pragma once
+#include <string>
 #include <type_traits>
 
 #include "core/kokkos_compat.hpp"
@@ -24,6 +25,15 @@ struct ForceOptions {
 };
 
 enum class ForceKernel { gather, newton };
+
+// The shapes by the names `run` and `bench --force-kernel` take; false for "" (the backend's).
+inline constexpr const char* kForceKernelNames[] = {"gather", "newton"};
+inline bool force_kernel_named(const std::string& name, ForceKernel& k) {
+  if (name == kForceKernelNames[0]) k = ForceKernel::gather;
+  else if (name == kForceKernelNames[1]) k = ForceKernel::newton;
+  else return false;
+  return true;
+}
 
 // What runs right after the forces (compute_forces' tail): on the host's newton shape in the
 // forces' own parallel region after a team barrier, a chunk at a time (chunks(), chunk(c));

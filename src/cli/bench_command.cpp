@@ -3,9 +3,14 @@
 // Speed of the sheared scene of a deck (default inputs/quick.toml's scene): see src/stages/bench.hpp.
 #include <fmt/format.h>
 
+#include <iterator>
+#include <string>
+#include <vector>
+
 #include "cli/commands.hpp"
 #include "deck/deck.hpp"
 #include "stages/bench.hpp"
+#include "kernels/force_options.hpp"
 
 namespace sheardem::cli {
 
@@ -35,7 +40,7 @@ Command add_bench_command(CLI::App& parent) {
   app->add_option("--lammps-input", st->opt.lammps_dir, "write the LAMMPS peer input in.N<N>.lmp per N to this folder");
   app->add_option("--force-kernel", st->opt.force_kernel,
                   "force kernel shape: gather (GPU shape) or newton (host); default: the backend's")
-      ->check(CLI::IsMember({"gather", "newton"}));
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(sheardem::kForceKernelNames), std::end(sheardem::kForceKernelNames))));
   app->add_flag("--no-spectrum", st->no_spectrum, "do not time spectrum samples");
   app->add_flag("--no-output", st->no_output, "do not time snapshot and checkpoint writes");
   Command c;

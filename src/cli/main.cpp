@@ -11,12 +11,14 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cli/commands.hpp"
 #include "cli/guarded.hpp"
+#include "kernels/force_options.hpp"
 #include "deck/deck.hpp"
 #include "sheardem/config.hpp"
 #include "stages/memory_estimate.hpp"
@@ -45,7 +47,7 @@ int main(int argc, char** argv) {
   run->add_option("--force-kernel", force_kernel,
                   "force kernel shape: gather (the GPU's, bit for bit on any backend) or newton (host); "
                   "default: the backend's")
-      ->check(CLI::IsMember({"gather", "newton"}));
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(sheardem::kForceKernelNames), std::end(sheardem::kForceKernelNames))));
   const auto memory_option = [&](CLI::App* c) {
     c->add_option("--max-memory", max_memory_gib, "refuse a run whose memory estimate exceeds this many GiB "
                                                   "(default: the machine's memory)")

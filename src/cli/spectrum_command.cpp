@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "spectrum/grid.hpp"
+#include "core/spectrum_grid.hpp"
 #include "spectrum/from_files.hpp"
 
 namespace sheardem::cli {

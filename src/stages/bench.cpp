@@ -52,8 +52,8 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
   r.backend = backend;
   r.threads = ExecSpace().concurrency();
   Simulation<ExecSpace> sim(p);
-  if (opt.force_kernel == "gather") sim.use_force_kernel(ForceKernel::gather);
-  if (opt.force_kernel == "newton") sim.use_force_kernel(ForceKernel::newton);
+  ForceKernel k;
+  if (force_kernel_named(opt.force_kernel, k)) sim.use_force_kernel(k);
   sim.initialize();
   const std::int64_t every = p.output.timeseries_every > 0 ? p.output.timeseries_every : 1000;
   auto advance = [&](std::int64_t steps) {  // the production loop's work, output excluded

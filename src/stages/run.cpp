@@ -48,9 +48,11 @@ class Runner {
         spectrum_(p.spectrum, int(p.system.n_particles), p.system.box_length, 1.0),
         series_(timeseries_columns()) {
     dir_ = o.out_dir.empty() ? p.output.dir : o.out_dir;
-    if (o.force_kernel == "gather") sim_.use_force_kernel(ForceKernel::gather);
-    if (o.force_kernel == "newton") sim_.use_force_kernel(ForceKernel::newton);
-    if (!o.force_kernel.empty()) fmt::print("force kernel: {} (--force-kernel)\n", o.force_kernel);
+    ForceKernel k;
+    if (force_kernel_named(o.force_kernel, k)) {
+      sim_.use_force_kernel(k);
+      fmt::print("force kernel: {} (--force-kernel)\n", o.force_kernel);
+    }
   }
 
   int run() {
