@@ -42,7 +42,7 @@ void BM_Forces(benchmark::State& state) {
   const auto& p = sim.params();
   const auto opt = ForceOptions::step(p.run.dt, p.shear.rate * p.run.dt, budget, false);
   for (auto _ : state) {
-    compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), opt, kernel);
+    sim.forces(opt, kernel);
     Exec().fence();
   }
   state.counters["ns/particle"] =

@@ -24,8 +24,7 @@ struct ContactHistory {
   }
 
   // list -> history rows
-  void save(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) {
-    list.rows_current();
+  void save(const System<ExecSpace>& sys, NeighborList<ExecSpace>& list) {
     if (count.extent(0) != std::size_t(sys.n)) allocate(sys.n);
     for (;;) {
       const int needed = save_pass(sys, list);
@@ -39,7 +38,8 @@ struct ContactHistory {
   // reordering the owner may be the other particle, whose row saved -s for the same pair
   // (s_ji = -s_ij), so the owner looks in its own row first and then in its partner's. Slots whose
   // pair has no saved spring start from zero; non-owner slots are zero.
-  void restore(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) const {
+  void restore(const System<ExecSpace>& sys, NeighborList<ExecSpace>& list) const {
+    const auto springs = list.springs.rows();
     auto cnt = count;
     auto pid = partner;
     auto hx = sx;
@@ -47,8 +47,8 @@ struct ContactHistory {
     auto ncount = list.count;
     auto first_owned = list.first_owned;
     auto nb = list.neighbors;
-    auto lx = list.spring_x;
-    auto ly = list.spring_y;
+    auto lx = springs.x;
+    auto ly = springs.y;
     auto id = sys.id;
     Kokkos::parallel_for(
         "sheardem::History::restore", Kokkos::RangePolicy<ExecSpace>(0, sys.n), KOKKOS_LAMBDA(const int i) {
@@ -84,7 +84,6 @@ struct ContactHistory {
             ly(i, k) = vy;
           }
         });
-    list.rows_written();
   }
 
   // Move rows with their particles: row i of the result is row perm(i) of the input.
@@ -111,15 +110,16 @@ struct ContactHistory {
   }
 
   // (public: CUDA's extended lambdas may not sit in private member functions)
-  int save_pass(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list) {
+  int save_pass(const System<ExecSpace>& sys, NeighborList<ExecSpace>& list) {
+    const auto springs = list.springs.rows();
     auto cnt = count;
     auto pid = partner;
     auto hx = sx;
     auto hy = sy;
     auto ncount = list.count;
     auto nb = list.neighbors;
-    auto lx = list.spring_x;
-    auto ly = list.spring_y;
+    auto lx = springs.x;
+    auto ly = springs.y;
     auto id = sys.id;
     const int cap = capacity;
     int most = 0;

@@ -25,11 +25,11 @@ struct PairContext {
   Law law;
   double dt, dgamma;
 
-  PairContext(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& b, const Law& l,
-              const ForceOptions& opt)
+  PairContext(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list,
+              const typename PairSprings<ExecSpace>::Rows& springs, const Box& b, const Law& l, const ForceOptions& opt)
       : x(sys.x), y(sys.y), vx(sys.vx), vy(sys.vy), w(sys.omega), d(sys.diameter), fx(sys.fx), fy(sys.fy),
         tq(sys.torque), cum(sys.cumulative), ins(sys.instant), count(list.count), first_owned(list.first_owned),
-        nb(list.neighbors), lsx(list.spring_x), lsy(list.spring_y), box(b), law(l), dt(opt.dt), dgamma(opt.dgamma) {}
+        nb(list.neighbors), lsx(springs.x), lsy(springs.y), box(b), law(l), dt(opt.dt), dgamma(opt.dgamma) {}
 
   // The owner i's data, read once per row.
   struct Owner {
@@ -68,9 +68,9 @@ struct PairContext {
 
 // gather, pass 1: owners' own forces and the partners' shares in the slots
 template <class ExecSpace, class Law, bool Cumulative, bool Instant>
-void compute_pair_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
+void compute_pair_forces(const System<ExecSpace>& sys, NeighborList<ExecSpace>& list, const Box& box,
                          const Law& law, const ForceOptions& opt) {
-  const PairContext<ExecSpace, Law> ctx(sys, list, box, law, opt);
+  const PairContext<ExecSpace, Law> ctx(sys, list, list.springs.rows(), box, law, opt);
   auto pfx = list.pair_fx;
   auto pfy = list.pair_fy;
   auto ptj = list.pair_tj;

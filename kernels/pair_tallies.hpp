@@ -11,10 +11,10 @@
 
 namespace sheardem {
 
-// The columns of the newton kernel's slot scratch (NeighborList::slot_out, kernels/forces.hpp):
+// The columns of the newton kernel's slot scratch (HostPairPlan::slot_out, kernels/host/pair_plan.hpp):
 // the pair's force and torques, the shear work, then one column per tallied row of the table (the
 // budget's written every step, the instant ones on output steps). (The new spring goes to the
-// slot's stream, slot_sx / slot_sy.)
+// springs' stream, kernels/pair_springs.hpp.)
 namespace slot {
 #define SHEARDEM_SLOT_BUDGET(member, type, role, tally) SHEARDEM_PAIR_IF_BUDGET_##role(member, )
 #define SHEARDEM_SLOT_INSTANT(member, type, role, tally) SHEARDEM_PAIR_IF_INSTANT_##role(member, )

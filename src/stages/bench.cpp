@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -25,25 +27,39 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-template <class... V>
-double view_bytes(const V&... v) {
-  return (0.0 + ... + double(v.span() * sizeof(typename V::value_type)));
-}
+// The bytes of every sheardem View alive in one memory space, counted from Kokkos' allocation
+// callbacks (every View allocation and release passes there), so no list of Views is kept by hand:
+// the System's fields, the cells, the list, its springs, the host pair plan, the history.
+class LiveViews {
+ public:
+  explicit LiveViews(const char* space) {
+    space_ = space;
+    bytes_ = 0;
+    Kokkos::Tools::Experimental::set_allocate_data_callback(on_allocate);
+    Kokkos::Tools::Experimental::set_deallocate_data_callback(on_deallocate);
+  }
+  ~LiveViews() {
+    Kokkos::Tools::Experimental::set_allocate_data_callback(nullptr);
+    Kokkos::Tools::Experimental::set_deallocate_data_callback(nullptr);
+  }
+  LiveViews(const LiveViews&) = delete;
+  LiveViews& operator=(const LiveViews&) = delete;
+  double bytes() const { return double(bytes_); }
 
-// Every View the run holds per particle: the system's (its field table), the list's (slots,
-// shares, stripes and the newton kernel's flat slots and scratch) and the history's.
-template <class ExecSpace>
-double device_bytes(Simulation<ExecSpace>& sim) {
-  const auto& s = sim.system();
-  const auto& l = sim.neighbors();
-  const auto& h = sim.history();
-  double bytes = 0.0;
-  for_each_field([&](auto f) { bytes += view_bytes(decltype(f)::of(s)); });
-  return bytes +
-         view_bytes(l.count, l.first_owned, l.neighbors, l.reverse, l.spring_x, l.spring_y, l.pair_fx, l.pair_fy, l.pair_tj,
-                    l.stripe_order, l.stripe_offset, l.owned_begin, l.slot_i, l.slot_j, l.slot_q, l.slot_ri, l.slot_rj, l.slot_out) +
-         view_bytes(h.count, h.partner, h.sx, h.sy);
-}
+ private:
+  static bool ours(const Kokkos::Tools::SpaceHandle& h, const char* label) {
+    return std::strcmp(h.name, space_) == 0 && std::strncmp(label, "sheardem::", 10) == 0;
+  }
+  static void on_allocate(const Kokkos::Tools::SpaceHandle h, const char* label, const void*, const std::uint64_t size) {
+    if (ours(h, label)) bytes_ += std::int64_t(size);
+  }
+  static void on_deallocate(const Kokkos::Tools::SpaceHandle h, const char* label, const void*,
+                            const std::uint64_t size) {
+    if (ours(h, label)) bytes_ -= std::int64_t(size);
+  }
+  static inline const char* space_ = "";
+  static inline std::int64_t bytes_ = 0;
+};
 
 template <class ExecSpace>
 BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions& opt, const std::string& backend) {
@@ -51,6 +67,7 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
   r.n = p.system.n_particles;
   r.backend = backend;
   r.threads = ExecSpace().concurrency();
+  const LiveViews live(ExecSpace::memory_space::name());  // (before the Simulation allocates)
   Simulation<ExecSpace> sim(p);
   ForceKernel k;
   if (force_kernel_named(opt.force_kernel, k)) sim.use_force_kernel(k);
@@ -84,12 +101,12 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
     for (std::size_t i = 0; i < cnt.extent(0); ++i) slots += cnt(i);
     r.neighbors_per_particle = slots / double(r.n);
     sim.step(true);
-    const auto& l = sim.neighbors();
-    if (l.with_flat_slots()) r.near_per_particle = double(l.flat_held) / double(r.n);
+    const auto& plan = sim.host_plan();
+    if (plan.active()) r.near_per_particle = double(plan.flat_held) / double(r.n);
     const Totals t = sim.record();
     r.contacts_per_particle = 2.0 * t.contacts / double(r.n);
   }
-  r.bytes_per_particle = device_bytes(sim) / double(r.n);
+  r.bytes_per_particle = live.bytes() / double(r.n);
   if (opt.spectrum) {
     spectrum::SpectrumAccumulator<ExecSpace> acc(int(r.n), p.system.box_length, 1.0, spectrum::options_from(p.spectrum));
     acc.sample(sim.system(), sim.box(), sim.strain());  // plans, first touch

@@ -82,11 +82,11 @@ io::Checkpoint make_checkpoint(Simulation<ExecSpace>& sim, const std::string& de
   });
   // springs of the current list, keyed by global ids
   auto& list = sim.neighbors();
-  list.rows_current();
+  const auto springs = list.springs.rows();
   auto cnt = host_copy(list.count);
   auto nb = host_copy(list.neighbors);
-  auto lx = host_copy(list.spring_x);
-  auto ly = host_copy(list.spring_y);
+  auto lx = host_copy(springs.x);
+  auto ly = host_copy(springs.y);
   for (int i = 0; i < s.n; ++i) {
     for (int k = 0; k < cnt(i); ++k) {
       if (lx(i, k) == 0.0 && ly(i, k) == 0.0) continue;

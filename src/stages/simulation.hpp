@@ -3,7 +3,6 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -64,8 +63,8 @@ class Simulation {
     law_ = ContactModel::from(p.contact);
     iopt_ = run_.integrator();
     list_.skin = run_.skin;
-    shape_list();
     cells_.setup(box_.L, run_.cutoff);
+    shape_list();
   }
 
   // Random positions (seeded, host generator), then relaxation of the overlaps.
@@ -95,7 +94,7 @@ class Simulation {
   // references of the budget.
   void begin_shear() {
     if (!list_valid_) rebuild();
-    compute_forces(sys_, list_, box_, law_, ForceOptions::state(), kernel_);
+    forces(ForceOptions::state());
     const Totals t = reduce_totals(sys_);
     clear_cumulative(sys_);
     energy_ = EnergyBudget{};
@@ -118,7 +117,7 @@ class Simulation {
       lap.reset();
     }
     if (keep_near_slots(moved)) lap.reset();
-    compute_forces(sys_, list_, box_, law_,              // F(t + dt), springs, tallies, then
+    compute_forces(sys_, list_, plan_, box_, law_,       // F(t + dt), springs, tallies, then
                    ForceOptions::step(run_.dt, dgamma, run_.energy_budget, tally_instant), kernel_,
                    SecondKick<ExecSpace>{sys_, iopt_});  // c(t + dt) (on the host in the same region)
     lap(&StageTimes::forces);
@@ -145,10 +144,11 @@ class Simulation {
     lap(&StageTimes::neighbors);
     history_.restore(sys_, list_);
     lap(&StageTimes::history);
+    plan_.build(sys_, cells_, list_);  // (host newton kernel only; every owner slot: select at the next step)
+    lap(&StageTimes::neighbors);
     Kokkos::deep_copy(sys_.drx, 0.0);
     Kokkos::deep_copy(sys_.dry, 0.0);
     dgamma_since_rebuild_ = 0.0;
-    near_travel_ = kNever;  // the build holds every owner slot: select at the next step
     force_rebuild_ = false;
     list_valid_ = true;
     ++rebuilds_;
@@ -169,21 +169,21 @@ class Simulation {
   }
   ForceKernel force_kernel() const { return kernel_; }
 
+  // F, torques, the asked tallies and the springs advanced by opt.dt, of the current state, in
+  // the given shape (the run's by default): what step() does without moving anything (tests,
+  // the bench). newton needs a list built for it (use_force_kernel(newton), or
+  // host_plan().wanted set before the build).
+  void forces(const ForceOptions& opt) { forces(opt, kernel_); }
+  void forces(const ForceOptions& opt, ForceKernel k) { compute_forces(sys_, list_, plan_, box_, law_, opt, k); }
+
   // Whether the force kernels leave out what the deck does not model (physics/contact_model.hpp:
   // no springs, tangential part or torques without friction, no torques without rotation; the
   // default) or compute the whole law (a test compares the bits of both).
   void cut_unmodelled(bool cut) { law_.cut = cut; }
 
-  // The near slots' margin (kernels/neighbor_list.hpp; newton kernel): by default set at each
-  // selection to kNearSteps times that step's travel bound (so a selection every ~kNearSteps
-  // steps, whatever the rate); a test may fix it. Any margin gives the same bits (a test: 0
-  // selects every step, infinity never).
-  void fix_near_margin(double m) {
-    if (!(m >= 0.0)) throw std::invalid_argument("sheardem: near margin must be >= 0 (got " + std::to_string(m) + ")");
-    near_fixed_ = m;
-    near_travel_ = kNever;
-  }
-  std::int64_t near_selections() const { return near_selections_; }
+  // The near slots' margin (kernels/host/pair_plan.hpp; newton kernel), fixed (tests).
+  void fix_near_margin(double m) { plan_.fix_near_margin(m); }
+  std::int64_t near_selections() const { return plan_.selections(); }
 
   // Stage times of the following steps go to *t (fenced); nullptr turns it off (the default).
   void set_profile(StageTimes* t) { profile_ = t; }
@@ -216,6 +216,8 @@ class Simulation {
   System<ExecSpace>& system() { return sys_; }
   const System<ExecSpace>& system() const { return sys_; }
   NeighborList<ExecSpace>& neighbors() { return list_; }
+  HostPairPlan<ExecSpace>& host_plan() { return plan_; }
+  const CellList<ExecSpace>& cells() const { return cells_; }
   ContactHistory<ExecSpace>& history() { return history_; }
   Box& box() { return box_; }
   const ContactModel& law() const { return law_; }
@@ -252,7 +254,7 @@ class Simulation {
     std::int64_t it = 0;
     rebuild();
     for (; it < p_.system.relax_steps; ++it) {
-      compute_forces(sys_, list_, box_, soft, ForceOptions::forces_only(), kernel_);
+      compute_forces(sys_, list_, plan_, box_, soft, ForceOptions::forces_only(), kernel_);
       if (it % 100 == 0 && max_overlap(sys_, list_, box_) < p_.system.relax_overlap) break;
       const double max_dr2 = descend(sys_, box_, alpha, cap);
       if (!(max_dr2 < 1e299)) fail("relaxation produced a non-finite position");
@@ -262,27 +264,17 @@ class Simulation {
     return it;
   }
 
-  // The newton kernel's flat slots hold the near ones only (neighbor_list.hpp). A pair left out
-  // had a gap >= margin at the selection; since then its gap shrank by at most twice the sum of
-  // the steps' largest moves plus the shear's dgamma |dy| <= dgamma cutoff per step. Selected
-  // again (after this step's drift, before its forces) once that bound reaches the margin, so no
-  // pair left out can touch.
-  // Returns whether it selected (charged to the list's stage).
+  // The newton kernel's flat slots hold the near ones only (kernels/host/pair_plan.hpp): selected
+  // again, after this step's drift and before its forces, once the travel bound reaches their
+  // margin. Returns whether it selected (charged to the list's stage).
   bool keep_near_slots(const DriftMaxima& moved) {
-    if (!list_.with_flat_slots()) return false;
-    const double travel = 2.0 * std::sqrt(moved.step2) + run_.dgamma * run_.cutoff;
-    near_travel_ += travel;
-    if (near_travel_ < list_.near_margin) return false;
     Lap<ExecSpace> lap(profile_);
-    // (between a floor, so that a still system does not select at every step, and the skin)
-    const double ahead = kNearSteps * travel, floor = 1e-3 * run_.skin;
-    const double adaptive = ahead < floor ? floor : ahead < run_.skin ? ahead : run_.skin;
-    const double margin = near_fixed_ >= 0.0 ? near_fixed_ : adaptive;
-    law_.visit([&](const auto& law) { list_.select_near(sys_, box_, margin, law); });
-    lap(&StageTimes::neighbors);
-    near_travel_ = 0.0;
-    ++near_selections_;
-    return true;
+    bool selected = false;
+    law_.visit([&](const auto& law) {
+      selected = plan_.keep_near(sys_, box_, list_, law, moved.step2, run_.dgamma, run_.cutoff, run_.skin);
+    });
+    if (selected) lap(&StageTimes::neighbors);
+    return selected;
   }
 
   [[noreturn]] void fail(const std::string& what) const {
@@ -291,11 +283,13 @@ class Simulation {
                           std::to_string(p_.run.dt) + ", stability bound " + std::to_string(p_.run.dt_max) + ")");
   }
 
-  // What the list builds for the kernel's shape: gather the share slots, newton the flat owner
-  // slots (a test comparing the shapes sets both before the build).
+  // What the list builds for the kernel's shape: gather the share slots, newton the host pair
+  // plan (and the share slots too where the box has too few cell rows for stripes: it gathers).
+  // A test comparing the shapes sets both before the build.
   void shape_list() {
-    list_.shares = kernel_ == ForceKernel::gather;
-    list_.slots = !list_.shares;
+    const bool newton = kernel_ == ForceKernel::newton;
+    list_.shares = !newton || !HostPairPlan<ExecSpace>::stripes_in(cells_.nc);
+    plan_.wanted = newton;
   }
 
   Params p_;
@@ -304,17 +298,13 @@ class Simulation {
   Box box_;
   CellList<ExecSpace> cells_;
   NeighborList<ExecSpace> list_;
+  HostPairPlan<ExecSpace> plan_;  // the newton kernel's walk of the list (host backends)
   ContactHistory<ExecSpace> history_;
   ContactModel law_;
   IntegratorOptions iopt_;
   EnergyBudget energy_;
   Rng rng_{1};  // the run's generator (initial state today); checkpointed
   double dgamma_since_rebuild_ = 0.0;
-  static constexpr double kNever = std::numeric_limits<double>::infinity();
-  static constexpr double kNearSteps = 100.0;  // (measured: docs/performance.md)
-  double near_fixed_ = -1.0;                   // a fixed margin (tests); < 0: kNearSteps steps' travel
-  double near_travel_ = kNever;                // the near slots' bound since their selection
-  std::int64_t near_selections_ = 0;
   double strain_ = 0.0;
   double overlap0_ = 0.0;  // largest overlap at the start of shear
   std::int64_t step_ = 0, rebuilds_ = 0, relax_steps_done_ = 0;

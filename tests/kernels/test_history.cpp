@@ -25,14 +25,14 @@ struct ById {
 using Springs = std::map<std::pair<std::uint64_t, std::uint64_t>, std::array<double, 2>>;
 
 Springs springs_by_pair(Simulation<Exec>& sim) {
-  const auto& list = sim.neighbors();
-  list.rows_current();
+  auto& list = sim.neighbors();
+  const auto springs = list.springs.rows();
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.system().id);
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
   auto half = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.first_owned);
   auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbors);
-  auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_x);
-  auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_y);
+  auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), springs.x);
+  auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), springs.y);
   Springs out;
   for (int i = 0; i < sim.system().n; ++i) {
     for (int k = half(i); k < cnt(i); ++k) {  // owner slots: where the springs live
@@ -60,7 +60,7 @@ void expect_same_springs(const Springs& a, const Springs& b, const char* what) {
 
 ById forces_by_id(Simulation<Exec>& sim) {
   // dt = 0: springs are not advanced, only evaluated
-  compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions::state());
+  sim.forces(ForceOptions::state());
   ById out;
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.system().id);
   const auto fx = test::host_vector(sim.system().fx), fy = test::host_vector(sim.system().fy);

@@ -48,11 +48,11 @@ std::uint64_t digest(Simulation<Exec>& sim) {
   }
   // springs by pair of ids (owner first), wherever the list keeps them
   auto& list = sim.neighbors();
-  list.rows_current();  // (the newton kernel's are in the flat slots' stream)
+  const auto rows = list.springs.rows();  // (brought up to date: the newton kernel's are a stream)
   auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
   auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbors);
-  auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_x);
-  auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_y);
+  auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.x);
+  auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.y);
   std::vector<std::tuple<std::uint64_t, std::uint64_t, double, double>> springs;
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < count(i); ++k)
@@ -82,9 +82,10 @@ struct Golden {
 
 // The owner slots the newton kernel's flat slots hold now, and all the list's owner slots.
 std::pair<long, long> near_and_owned(Simulation<Exec>& sim) {
-  auto& l = sim.neighbors();
-  auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), l.count);
-  auto first = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), l.first_owned);
+  auto& list = sim.neighbors();
+  auto& l = sim.host_plan();
+  auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
+  auto first = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.first_owned);
   auto begin = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), l.owned_begin);
   long owned = 0;
   for (std::size_t i = 0; i < count.extent(0); ++i) owned += count(i) - first(i);
@@ -210,29 +211,30 @@ TEST(Golden, NewtonAndGatherGiveTheSameForces) {
       "[run]\ndt = 0.02\nreorder_every = 0\n");
   Simulation<Exec> sim(p);
   sim.use_force_kernel(ForceKernel::gather);
-  sim.neighbors().slots = true;  // both shapes' slots in the one list
+  sim.host_plan().wanted = true;  // the list's shares and the host plan: both shapes
   sim.initialize();
   for (int s = 0; s < 300; ++s) sim.step();
-  ASSERT_GE(sim.neighbors().stripes, 4);
+  ASSERT_GE(sim.host_plan().stripes, 4);
   auto& sys = sim.system();
-  auto& list = sim.neighbors();
-  const auto sx0 = copy_of(list.spring_x), sy0 = copy_of(list.spring_y);
+  auto& springs = sim.neighbors().springs;
+  const auto rows0 = springs.rows();
+  const auto sx0 = copy_of(rows0.x), sy0 = copy_of(rows0.y);
   const auto opt = ForceOptions::step(p.run.dt, p.shear.rate * p.run.dt, true, true);
   struct Result {
     decltype(copy_of(sys.fx)) fx, fy, tq;
-    decltype(copy_of(list.spring_x)) sx, sy;
+    decltype(copy_of(rows0.x)) sx, sy;
     decltype(copy_of(sys.instant)) ins;
     Totals totals;
   };
   auto run = [&](ForceKernel k) {
-    Kokkos::deep_copy(list.spring_x, sx0);
-    Kokkos::deep_copy(list.spring_y, sy0);
-    list.rows_written();
+    const auto in = springs.rows();
+    Kokkos::deep_copy(in.x, sx0);
+    Kokkos::deep_copy(in.y, sy0);
     clear_cumulative(sys);
-    compute_forces(sys, list, sim.box(), sim.law(), opt, k);
-    list.rows_current();
-    return Result{copy_of(sys.fx),       copy_of(sys.fy),       copy_of(sys.torque), copy_of(list.spring_x),
-                  copy_of(list.spring_y), copy_of(sys.instant), reduce_totals(sys)};
+    sim.forces(opt, k);
+    const auto out = springs.rows();
+    return Result{copy_of(sys.fx), copy_of(sys.fy),  copy_of(sys.torque),  copy_of(out.x),
+                  copy_of(out.y),  copy_of(sys.instant), reduce_totals(sys)};
   };
   const Result g = run(ForceKernel::gather), nw = run(ForceKernel::newton);
   double fmax = 0, tmax = 0, worst_f = 0, worst_t = 0;
@@ -318,17 +320,15 @@ TEST(Golden, IntegrationShapesAgreeBitwise) {
   RecordProperty("crossings", std::to_string(crossings));
 }
 
-// A list built for gather (no flat owner slots) is refused by the newton kernel, not read past.
+// A list built for gather (no host pair plan) is refused by the newton kernel, not read past.
 TEST(Golden, NewtonKernelRefusesAListWithoutSlots) {
   if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   const Params p = test::deck("[system]\nn_particles = 400\nphi = 0.84\nrelax_steps = 200\nseed = 7\n");
   Simulation<Exec> sim(p);
   sim.use_force_kernel(ForceKernel::gather);
   sim.initialize();
-  ASSERT_GE(sim.neighbors().stripes, 2);
-  EXPECT_THROW(compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions::forces_only(),
-                              ForceKernel::newton),
-               std::logic_error);
+  ASSERT_TRUE(HostPairPlan<Exec>::stripes_in(sim.cells().nc));
+  EXPECT_THROW(sim.forces(ForceOptions::forces_only(), ForceKernel::newton), std::logic_error);
 }
 
 // A box of fewer than 4 cell rows has no stripes: the newton kernel gathers, with share slots.
@@ -342,7 +342,7 @@ TEST(Golden, TinyBoxRunsTheGatherShape) {
     sim.use_force_kernel(k);
     sim.initialize();
     for (int s = 0; s < 300; ++s) sim.step(s % 50 == 0);
-    EXPECT_EQ(sim.neighbors().stripes, 0);
+    EXPECT_EQ(sim.host_plan().stripes, 0);
     EXPECT_GT(sim.neighbors().pair_fx.extent(1), 0u);
     return digest(sim);
   };

@@ -36,9 +36,9 @@ State state_of(Simulation<Exec>& sim) {
     s.torques.push_back(bits(h.torque[i]));
   }
   auto& list = sim.neighbors();
-  list.rows_current();
-  auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_x);
-  auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.spring_y);
+  const auto springs = list.springs.rows();
+  auto sx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), springs.x);
+  auto sy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), springs.y);
   for (std::size_t i = 0; i < sx.extent(0); ++i)
     for (std::size_t k = 0; k < sx.extent(1); ++k)
       if (sx(i, k) != 0.0 || sy(i, k) != 0.0) s.springs.push_back(bits(sx(i, k)) ^ bits(sy(i, k)));

@@ -101,7 +101,7 @@ TEST(Virial, ReportedStressEqualsHostPairSumAcrossTheLeesEdwardsBoundary) {
   sim.rebuild();                              // reorder_every = 0: the order stays h's
   ASSERT_TRUE(sim.law().frictional());
   // one force evaluation as a step does it (springs advanced by dt from zero), instant tallies on
-  compute_forces(sim.system(), sim.neighbors(), sim.box(), sim.law(), ForceOptions::step(p.run.dt, 0.0, false, true));
+  sim.forces(ForceOptions::step(p.run.dt, 0.0, false, true));
   const Totals t = reduce_totals(sim.system());
 
   const HostSums s = host_pair_sum(h, sim.box(), std::get<HookeLaw>(sim.law().law), p.run.dt, sim.system().mass);

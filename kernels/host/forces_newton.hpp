@@ -1,22 +1,22 @@
 // The newton shape of the force kernels (kernels/forces.hpp; host backends): Newton's third law in
-// one pass over the list's stripes of cell rows (neighbor_list.hpp): a particle adds its share
+// one pass over the host pair plan's stripes of cell rows (pair_plan.hpp): a particle adds its share
 // straight into its partner's force. Stripes of one colour never write the same particle, so the
 // colours run one after the other and the stripes of a colour in parallel; every force is summed
 // in the same order (colour, stripe, place in the stripe) whatever the thread count. No shares, no
 // second pass.
 #pragma once
 #include "kernels/force_options.hpp"
-#include "kernels/neighbor_list.hpp"
+#include "kernels/host/pair_plan.hpp"
 #include "kernels/pair_tallies.hpp"
 
 namespace sheardem {
 
 // newton, per stripe: (a) the law on every owner slot of the stripe in one SIMD loop (no branch:
 // separated pairs give zeros, physics/contact_law.hpp), its values left in the slot scratch
-// (NeighborList::slot_out); (b) in stripe order, each owner's sums and its partners' shares (the
+// (HostPairPlan::slot_out); (b) in stripe order, each owner's sums and its partners' shares (the
 // partner's force straight into its row: Newton's third law) and the springs stored back. The
 // cumulative tallies are not kept per owner here: (b) sums them over the stripe's slots in slot
-// order into NeighborList::stripe_tally, and newton_forces adds the stripes, in stripe order, to
+// order into HostPairPlan::stripe_tally, and newton_forces adds the stripes, in stripe order, to
 // System::pair_cumulative (no per-particle rows to read and write at every slot).
 template <class ExecSpace, class Law, bool Cumulative, bool Instant>
 struct NewtonStripes {
@@ -27,7 +27,7 @@ struct NewtonStripes {
   const double *x, *y, *vx, *vy, *w;  // the state
   const int *si, *sj;                     // the flat owner slots
   const double *sri, *srj;                // and their radii
-  double *ssx, *ssy;                      // the flat slots' springs (NeighborList::slot_sx)
+  double *ssx, *ssy;                      // the flat slots' springs (the springs' stream)
   double* out[slot::count];               // the slot scratch, one column per value
   double* stripe_tally;                   // (stripes, tally::n_cumulative), row-major
   Box box;
@@ -35,13 +35,13 @@ struct NewtonStripes {
   double dt, dgamma;
   int colour, block_slots;
 
-  NewtonStripes(const sys_t& sys, const NeighborList<ExecSpace>& l, const Box& b, const Law& cl,
-                const ForceOptions& opt, int c)
+  NewtonStripes(const sys_t& sys, const HostPairPlan<ExecSpace>& l, const typename PairSprings<ExecSpace>::Stream& s,
+                const Box& b, const Law& cl, const ForceOptions& opt, int c)
       : fx(sys.fx), fy(sys.fy), tq(sys.torque), ins(sys.instant), order(l.stripe_order),
         offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
         vy(sys.vy.data()), w(sys.omega.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
-        sri(l.slot_ri.data()), srj(l.slot_rj.data()), ssx(l.slot_sx.data()),
-        ssy(l.slot_sy.data()), stripe_tally(l.stripe_tally.data()), box(b), law(cl), dt(opt.dt),
+        sri(l.slot_ri.data()), srj(l.slot_rj.data()), ssx(s.x.data()),
+        ssy(s.y.data()), stripe_tally(l.stripe_tally.data()), box(b), law(cl), dt(opt.dt),
         dgamma(opt.dgamma), colour(c), block_slots(l.block_slots) {
     for (int v = 0; v < slot::count; ++v) out[v] = &l.slot_out(0, v);
   }
@@ -54,7 +54,7 @@ struct NewtonStripes {
     const int row0 = h * block_slots;  // slot begin(pb) + r's values in scratch row row0 + r
     double acc[tally::n_cumulative] = {};  // the stripe's cumulative tallies, in slot order
     for (int pb = p0; pb < p1;) {
-      const int limit = begin(pb) + NeighborList<ExecSpace>::slot_block;
+      const int limit = begin(pb) + HostPairPlan<ExecSpace>::slot_block;
       int pe = pb + 1;
       while (pe < p1 && begin(pe) < limit) ++pe;
       evaluate(begin(pb), begin(pe), row0);
@@ -134,7 +134,7 @@ struct NewtonStripes {
       double dx, dy;
       separation(x_, y_, i, j, b, dx, dy);
       const double sx = springs ? ssx_[t] : 0.0, sy = springs ? ssy_[t] : 0.0;
-      // (radii 0.5 d_i, 0.5 d_j: neighbor_list.hpp)
+      // (radii 0.5 d_i, 0.5 d_j: pair_plan.hpp)
       const ContactOutput c = law_of(cl, dx, dy, ri_[t], rj_[t], (vx_[i] - vx_[j]) + b.rate * dy, vy_[i] - vy_[j],
                                      w_[i], w_[j], sx, sy, dt_);
       if constexpr (springs) {
@@ -262,14 +262,15 @@ struct NewtonStripes {
 // instead of four). A stripe's work does not depend on the thread
 // that runs it, so the bits do not either.
 template <class ExecSpace, class Law, bool Cumulative, bool Instant, class Tail>
-void newton_forces(const System<ExecSpace>& sys, const NeighborList<ExecSpace>& list, const Box& box,
-                   const Law& law, const ForceOptions& opt, const Tail& tail) {
+void newton_forces(const System<ExecSpace>& sys, const HostPairPlan<ExecSpace>& plan,
+                   const typename PairSprings<ExecSpace>::Stream& springs, const Box& box, const Law& law,
+                   const ForceOptions& opt, const Tail& tail) {
   using Team = Kokkos::TeamPolicy<ExecSpace>;
   using Stripes = NewtonStripes<ExecSpace, Law, Cumulative, Instant>;
-  const Stripes c0(sys, list, box, law, opt, 0), c1(sys, list, box, law, opt, 1);
+  const Stripes c0(sys, plan, springs, box, law, opt, 0), c1(sys, plan, springs, box, law, opt, 1);
   double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data(), *pair_cumulative = sys.pair_cumulative.data();
-  const double* stripe_tally = list.stripe_tally.data();
-  const int n = sys.n, stripes = list.stripes, pairs = stripes / 2;
+  const double* stripe_tally = plan.stripe_tally.data();
+  const int n = sys.n, stripes = plan.stripes, pairs = stripes / 2;
   const auto region = [=](const typename Team::member_type& team) {
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, n), [&](const int i) {
       fx[i] = 0.0;
