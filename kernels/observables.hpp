@@ -67,10 +67,7 @@ Totals reduce_totals(const System<ExecSpace>& sys) {
   t.elastic_t = in[tally::elastic_tangential];
   t.contacts = in[tally::contacts];
   t.sliding = in[tally::sliding];
-  // the per-particle sums, then the ones summed per stripe (System::pair_cumulative)
-  double cu[tally::n_cumulative];
-  const auto pairs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sys.pair_cumulative);
-  for (int k = 0; k < int(tally::n_cumulative); ++k) cu[k] = s.v[total::cumulative0 + k] + pairs(k);
+  const double* cu = s.v + total::cumulative0;
   t.work = cu[tally::shear_work];
   t.diss_n = cu[tally::diss_normal];
   t.diss_t = cu[tally::diss_tangential];
@@ -82,7 +79,6 @@ Totals reduce_totals(const System<ExecSpace>& sys) {
 template <class ExecSpace>
 void clear_cumulative(const System<ExecSpace>& sys) {
   Kokkos::deep_copy(sys.cumulative, 0.0);
-  Kokkos::deep_copy(sys.pair_cumulative, 0.0);
 }
 
 }  // namespace sheardem

@@ -15,9 +15,10 @@ namespace sheardem {
 // separated pairs give zeros, physics/contact_law.hpp), its values left in the slot scratch
 // (HostPairPlan::slot_out); (b) in stripe order, each owner's sums and its partners' shares (the
 // partner's force straight into its row: Newton's third law) and the springs stored back. The
-// cumulative tallies are not kept per owner here: (b) sums them over the stripe's slots in slot
-// order into HostPairPlan::stripe_tally, and newton_forces adds the stripes, in stripe order, to
-// System::pair_cumulative (no per-particle rows to read and write at every slot).
+// cumulative tallies are not added per owner here: (b) sums them over the stripe's slots in slot
+// order and the stripe adds that sum to the cumulative row of its first particle (System::
+// cumulative, their one home on both shapes: its sum over the particles is the sum over the pairs;
+// no per-particle rows to read and write at every slot).
 template <class ExecSpace, class Law, bool Cumulative, bool Instant>
 struct NewtonStripes {
   using sys_t = System<ExecSpace>;
@@ -29,7 +30,7 @@ struct NewtonStripes {
   const double *sri, *srj;                // and their radii
   double *ssx, *ssy;                      // the flat slots' springs (the springs' stream)
   double* out[slot::count];               // the slot scratch, one column per value
-  double* stripe_tally;                   // (stripes, tally::n_cumulative), row-major
+  typename sys_t::template view<double**> cum;  // the cumulative tallies' rows
   Box box;
   Law law;
   double dt, dgamma;
@@ -41,7 +42,7 @@ struct NewtonStripes {
         offset(l.stripe_offset), begin(l.owned_begin), x(sys.x.data()), y(sys.y.data()), vx(sys.vx.data()),
         vy(sys.vy.data()), w(sys.omega.data()), si(l.slot_i.data()), sj(l.slot_j.data()),
         sri(l.slot_ri.data()), srj(l.slot_rj.data()), ssx(s.x.data()),
-        ssy(s.y.data()), stripe_tally(l.stripe_tally.data()), box(b), law(cl), dt(opt.dt),
+        ssy(s.y.data()), cum(sys.cumulative), box(b), law(cl), dt(opt.dt),
         dgamma(opt.dgamma), colour(c), block_slots(l.block_slots) {
     for (int v = 0; v < slot::count; ++v) out[v] = &l.slot_out(0, v);
   }
@@ -52,7 +53,8 @@ struct NewtonStripes {
     const int s = 2 * h + colour;
     const int p0 = offset(s), p1 = offset(s + 1);
     const int row0 = h * block_slots;  // slot begin(pb) + r's values in scratch row row0 + r
-    double acc[tally::n_cumulative] = {};  // the stripe's cumulative tallies, in slot order
+    double acc[tally::n_cumulative] = {};  // the stripe's cumulative tallies, in slot order (the
+                                           // near selection leaves out exact zeros only: no bit moves)
     for (int pb = p0; pb < p1;) {
       const int limit = begin(pb) + HostPairPlan<ExecSpace>::slot_block;
       int pe = pb + 1;
@@ -62,18 +64,10 @@ struct NewtonStripes {
       else sum_flat(begin(pb), begin(pe), row0, acc);
       pb = pe;
     }
-    if constexpr (Cumulative) {
-      for (int k = 0; k < tally::n_cumulative; ++k) stripe_tally[s * tally::n_cumulative + k] = acc[k];
+    if constexpr (Cumulative) {  // (no other stripe writes this stripe's particles' rows)
+      if (p1 > p0)
+        for (int k = 0; k < tally::n_cumulative; ++k) cum(order(p0), k) += acc[k];
     }
-  }
-
-  // The stripes' cumulative tallies of this step, in stripe order, added to the system's (after
-  // both colours; one thread).
-  static void add_stripe_tallies(const double* stripe_tally, int stripes, double* pair_cumulative) {
-    double step[tally::n_cumulative] = {};
-    for (int s = 0; s < stripes; ++s)
-      for (int k = 0; k < tally::n_cumulative; ++k) step[k] += stripe_tally[s * tally::n_cumulative + k];
-    for (int k = 0; k < tally::n_cumulative; ++k) pair_cumulative[k] += step[k];
   }
 
   // a slot's cumulative terms added to the stripe's
@@ -257,9 +251,8 @@ struct NewtonStripes {
 };
 
 // newton in one parallel region: a team of every host thread clears F and T, then runs the
-// stripes of colour 0, then those of colour 1, then (one thread) adds the stripes' budget tallies
-// to the system's and (all) run the tail, with team barriers between (one fork/join per call
-// instead of four). A stripe's work does not depend on the thread
+// stripes of colour 0, then those of colour 1, then the tail, with team barriers between (one
+// fork/join per call instead of three). A stripe's work does not depend on the thread
 // that runs it, so the bits do not either.
 template <class ExecSpace, class Law, bool Cumulative, bool Instant, class Tail>
 void newton_forces(const System<ExecSpace>& sys, const HostPairPlan<ExecSpace>& plan,
@@ -268,9 +261,8 @@ void newton_forces(const System<ExecSpace>& sys, const HostPairPlan<ExecSpace>& 
   using Team = Kokkos::TeamPolicy<ExecSpace>;
   using Stripes = NewtonStripes<ExecSpace, Law, Cumulative, Instant>;
   const Stripes c0(sys, plan, springs, box, law, opt, 0), c1(sys, plan, springs, box, law, opt, 1);
-  double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data(), *pair_cumulative = sys.pair_cumulative.data();
-  const double* stripe_tally = plan.stripe_tally.data();
-  const int n = sys.n, stripes = plan.stripes, pairs = stripes / 2;
+  double *fx = sys.fx.data(), *fy = sys.fy.data(), *tq = sys.torque.data();
+  const int n = sys.n, pairs = plan.stripes / 2;
   const auto region = [=](const typename Team::member_type& team) {
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, n), [&](const int i) {
       fx[i] = 0.0;
@@ -281,10 +273,8 @@ void newton_forces(const System<ExecSpace>& sys, const HostPairPlan<ExecSpace>& 
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c0(h); });
     team.team_barrier();
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, pairs), [&](const int h) { c1(h); });
-    if (!Cumulative && tail.chunks() == 0) return;
+    if (tail.chunks() == 0) return;
     team.team_barrier();
-    if (Cumulative && team.team_rank() == 0)
-      Stripes::add_stripe_tallies(stripe_tally, stripes, pair_cumulative);
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, tail.chunks()), [&](const int c) { tail.chunk(c); });
   };
   const int most = Team(1, 1).team_size_max(region, Kokkos::ParallelForTag());

@@ -15,8 +15,7 @@
 //    left out is apart with no spring, where the law gives exact zeros, so leaving it out changes
 //    no bit of any sum (a sum that starts at +0 and adds a +-0 is unchanged). It selects again
 //    before any pair left out can have closed its gap.
-//  - the scratch the law leaves its values in, a block of about slot_block slots at a time, and
-//    the per-stripe sums of the budget tallies.
+//  - the scratch the law leaves its values in, a block of about slot_block slots at a time.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -48,10 +47,6 @@ struct HostPairPlan {
   static constexpr int slot_block = 256;
   int block_slots = 0;  // slot_block + capacity: room for the owner slots of any block
   Kokkos::View<double**, Kokkos::LayoutLeft, memory_space> slot_out;
-  // The cumulative pair tallies of one step, per stripe: stripe_tally(s, k) is the sum of tally
-  // k's terms over stripe s's owner slots in slot order, which the near selection does not change
-  // (it leaves out exact zeros only).
-  Kokkos::View<double**, memory_space> stripe_tally;
 
   // Cut the nc cell rows into an even number of stripes (a multiple of 4 from 8 rows) of >= 2 rows
   // (stripe s: rows [s nc / S, (s+1) nc / S)); the cells are row-major and sorted within, so a
@@ -75,8 +70,6 @@ struct HostPairPlan {
       stripe_order = Kokkos::View<int*, memory_space>("sheardem::Plan::stripe_order", cells.particles.extent(0));
     Kokkos::deep_copy(stripe_order, cells.particles);
     stripe_offset = Kokkos::View<int*, memory_space>("sheardem::Plan::stripe_offset", stripes + 1);
-    if (stripe_tally.extent(0) != std::size_t(stripes))
-      stripe_tally = Kokkos::View<double**, memory_space>("sheardem::Plan::stripe_tally", stripes, tally::n_cumulative);
     auto off = stripe_offset;
     auto cell_off = cells.offset;
     const int S = stripes;

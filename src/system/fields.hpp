@@ -11,9 +11,10 @@ namespace sheardem {
 // Per-particle accumulators written by the force kernel (each pair adds its whole value to its
 // owner, the lower index, so sums over particles are sums over pairs).
 namespace tally {
-// cumulative since the last flush (every step). The per-particle rows hold the gather force
-// kernel's pairs (at their owner) and the kicks' SLLOD work; the newton force kernel sums its pairs
-// per stripe instead (System::pair_cumulative).
+// cumulative since the last flush (every step): the one home of the energy budget's tallies. The
+// per-particle rows hold the gather force kernel's pairs (at their owner), the newton kernel's
+// (per stripe, at the stripe's first particle: kernels/host/forces_newton.hpp) and the kicks'
+// SLLOD work; their sum over the particles is the budget's.
 enum Cumulative : int { shear_work = 0, diss_normal, diss_tangential, diss_sliding, n_cumulative };
 // instantaneous, written on tally steps only
 enum Instant : int {

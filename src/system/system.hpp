@@ -26,10 +26,6 @@ struct System {
 #define SHEARDEM_SYSTEM_MEMBER(member, ...) view<field_data_t<field::member>> member;
   SHEARDEM_PARTICLE_FIELDS(SHEARDEM_SYSTEM_MEMBER)
 #undef SHEARDEM_SYSTEM_MEMBER
-  // The cumulative tallies not held per particle: the newton force kernel's (kernels/forces.hpp),
-  // summed per step over its stripes (tally::n_cumulative). The cumulative totals are this plus
-  // the sums of `cumulative` over the particles (kernels/observables.hpp).
-  view<double*> pair_cumulative;
 
   System() = default;
   explicit System(int n_particles) { allocate(n_particles); }
@@ -45,7 +41,6 @@ struct System {
       else
         F::of(*this) = view<field_data_t<F>>(label, n, F::components);
     });
-    pair_cumulative = view<double*>("sheardem::System::pair_cumulative", tally::n_cumulative);
   }
 };
 

@@ -136,9 +136,11 @@ constexpr bool kNewtonHere = default_force_kernel<Exec>() == ForceKernel::newton
 constexpr const char* kNoNewton = "the newton kernel runs on host backends only";
 constexpr std::uint64_t kGatherState = 0x39ed5f0d59bff0f2ull, kGatherBudgetSerial = 0xc2a2a3a041e10d2eull;
 // (The newton budget was 0x5eb941cd4128f858 while its cumulative tallies were summed per owner;
-// since they are summed per stripe, in slot order (forces.hpp), 0xae3fe2e013100fc4: the same terms
-// added in another order. Its state digest did not move.)
-constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0xae3fe2e013100fc4ull;
+// 0xae3fe2e013100fc4 while they were summed per stripe, in slot order, into their own home
+// (System::pair_cumulative, folded per step in stripe order); since each stripe's sum goes to the
+// cumulative row of its first particle, the one home of both shapes (issue 28), 0x6e1fabc41a2a8911:
+// the same terms added in another order each time. Its state digest did not move.)
+constexpr std::uint64_t kNewtonState = 0x5eaa448dd7ee1aceull, kNewtonBudgetSerial = 0x6e1fabc41a2a8911ull;
 
 // The run of one kernel against its recorded digests (the budget's on Serial only).
 void expect_golden(ForceKernel kernel, std::uint64_t state, std::uint64_t budget_serial) {
@@ -203,7 +205,7 @@ auto copy_of(const V& v) {
 // The two shapes on one sheared state (same list, same springs): every pair term is the same
 // arithmetic, so the springs and the owners' instant tallies agree bitwise; the forces are the
 // same terms added in another order, and so are the cumulative tallies (gather: per owner; newton:
-// per stripe, System::pair_cumulative), so they agree to rounding.
+// per stripe, at its first particle), so they agree to rounding.
 TEST(Golden, NewtonAndGatherGiveTheSameForces) {
   if (!kNewtonHere) GTEST_SKIP() << kNoNewton;
   const Params p = test::deck(
