@@ -69,8 +69,8 @@ BenchRow bench_one(const Params& p, const std::string& deck, const BenchOptions&
   r.threads = ExecSpace().concurrency();
   const LiveViews live(ExecSpace::memory_space::name());  // (before the Simulation allocates)
   Simulation<ExecSpace> sim(p);
-  ForceKernel k;
-  if (force_kernel_named(opt.force_kernel, k)) sim.use_force_kernel(k);
+  ForceKernel kernel;
+  if (force_kernel_named(opt.force_kernel, kernel)) sim.use_force_kernel(kernel);
   sim.initialize();
   const std::int64_t every = p.output.timeseries_every > 0 ? p.output.timeseries_every : 1000;
   auto advance = [&](std::int64_t steps) {  // the production loop's work, output excluded
