@@ -26,17 +26,30 @@ import tomllib
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PERF = os.path.join(ROOT, "docs", "performance")
 PRODUCTION = "production-2026-12-22.json"
-# The committed scripts/bench runs (each its side_by_side.json): when, on which commit's kernels
-# (docs/notebook/performance-2026-12.md, 2026-12-15). run4-6 are three invocations in a row.
-BENCH = [("before", "2026-12-15 18:34", "cfbc7b9")] + \
-        [(f"run{i}", "2026-12-15 18:52-19:04", "cfbc7b9") for i in (1, 2, 3)] + \
-        [(f"run{i}", "2026-12-15 19:19-19:32", "a06edf5") for i in (4, 5, 6)]
-IN_A_ROW = ["run4", "run5", "run6"]
+# The committed scripts/bench runs (each its side_by_side.json): when, on which commit's kernels,
+# against which LAMMPS, and the file. 2026-12-15 (docs/notebook/performance-2026-12.md): Debian's
+# packaged lmp; run4-6 are three invocations in a row. 2026-12-22 (issue 28 item 6): LAMMPS built
+# from Debian's source package (`scripts/bench --lammps-source`), three invocations in a row of the
+# default scene (src1-3), then three of the scene without the energy budget (nb1-3: LAMMPS keeps
+# no such tallies; sheardem 2 threads, LAMMPS 2 ranks only), then three more of the default (src4-6).
+DEBIAN, SOURCE = "Debian package", "built from Debian source"
+SRC_COMMIT, SRC_WHEN, NB_WHEN, SRC_WHEN2 = "4900b45", "2026-12-22 15:33-15:42", "2026-12-22 15:42-15:45", "2026-12-22 15:46-15:55"
+BENCH = [("before", "2026-12-15 18:34", "cfbc7b9", DEBIAN, "bench-2026-12-15-before.json")] + \
+        [(f"run{i}", "2026-12-15 18:52-19:04", "cfbc7b9", DEBIAN, f"bench-2026-12-15-run{i}.json") for i in (1, 2, 3)] + \
+        [(f"run{i}", "2026-12-15 19:19-19:32", "a06edf5", DEBIAN, f"bench-2026-12-15-run{i}.json") for i in (4, 5, 6)] + \
+        [(f"src{i}", SRC_WHEN, SRC_COMMIT, SOURCE, f"bench-2026-12-22-src-run{i}.json") for i in (1, 2, 3)] + \
+        [(f"src{i}", SRC_WHEN2, SRC_COMMIT, SOURCE, f"bench-2026-12-22-src-run{i}.json") for i in (4, 5, 6)] + \
+        [(f"nb{i}", NB_WHEN, SRC_COMMIT, SOURCE + ", no energy budget", f"bench-2026-12-22-nobudget-run{i}.json")
+         for i in (1, 2, 3)]
+IN_A_ROW = ["src1", "src2", "src3", "src4", "src5", "src6"]
+NO_BUDGET = ["nb1", "nb2", "nb3"]
+DEBIAN_IN_A_ROW = ["run4", "run5", "run6"]
 SIZES = (8192, 32768)
+META = {r: (w, c, lmp, f) for r, w, c, lmp, f in BENCH}
 
 
 def bench(run):
-    d = json.load(open(os.path.join(PERF, f"bench-2026-12-15-{run}.json")))
+    d = json.load(open(os.path.join(PERF, META[run][3])))
     parse = lambda m: {tuple(int(x) for x in k.split(",")): v for k, v in m.items()}  # noqa: E731
     return parse(d["sheardem"]), parse(d["lammps"])
 
@@ -55,33 +68,40 @@ def sci(x, sig=3):
 def span(values, sig=2):
     """2.5-3.4e7: the range with one exponent where both share it."""
     lo, hi = sci(min(values), sig), sci(max(values), sig)
+    if lo == hi:
+        return lo
     (ml, el), (mh, eh) = lo.split("e"), hi.split("e")
     return f"{ml}-{mh}e{el}" if el == eh else f"{lo}-{hi}"
 
 
 def table_bench():
-    rows = ["| run | when (commit) | N | sheardem 1 thread | sheardem 2 threads | LAMMPS 1 rank | LAMMPS 2 ranks | best / best |",
-            "|---|---|---|---|---|---|---|---|"]
-    for run, when, commit in BENCH:
+    rows = ["| run | when (commit) | LAMMPS | N | sheardem 1 thread | sheardem 2 threads | LAMMPS 1 rank | LAMMPS 2 ranks "
+            "| best / best |", "|---|---|---|---|---|---|---|---|---|"]
+    get = lambda m, key: sci(m[key]) if key in m else "-"  # noqa: E731
+    for run, when, commit, lmp, _ in BENCH:
         sd, lm = bench(run)
         for n in SIZES:
-            rows.append(f"| {run} | {when} ({commit}) | {n} | {sci(sd[n, 1])} | {sci(sd[n, 2])} | {sci(lm[n, 1])} | "
-                        f"{sci(lm[n, 2])} | {best_ratio(run, n):.2f} |")
+            rows.append(f"| {run} | {when} ({commit}) | {lmp} | {n} | {get(sd, (n, 1))} | {get(sd, (n, 2))} | "
+                        f"{get(lm, (n, 1))} | {get(lm, (n, 2))} | {best_ratio(run, n):.2f} |")
     return "\n".join(rows)
 
 
 def table_readme():
-    meta = {r: (w, c) for r, w, c in BENCH}
-    first = meta[IN_A_ROW[0]]
+    when, commit = META[IN_A_ROW[0]][0], META[IN_A_ROW[0]][1]
     runs = [bench(r) for r in IN_A_ROW]
-    cell = lambda side, n: " / ".join(span([r[side][n, k] for r in runs]) for k in (1, 2))  # noqa: E731
+    nb = [bench(r) for r in NO_BUDGET]
+    cell = lambda rs, side, n, ks=(1, 2): " / ".join(span([r[side][n, k] for r in rs]) for k in ks)  # noqa: E731
     return "\n".join([
-        f"| what (2 AMD EPYC cores; {len(IN_A_ROW)} `scripts/bench` runs in a row, {first[0]}, "
-        f"commit {first[1]}) | N = {SIZES[0]} | N = {SIZES[1]} |",
+        f"| what (2 AMD EPYC cores; {len(IN_A_ROW) + len(NO_BUDGET)} `scripts/bench --lammps-source` runs in a row, "
+        f"{when[:16]}-{META[IN_A_ROW[-1]][0][-5:]}, commit {commit}: {len(IN_A_ROW)} of the quick scene, "
+        f"{len(NO_BUDGET)} of it without the energy budget) | N = {SIZES[0]} | N = {SIZES[1]} |",
         "|---|---|---|",
-        "| sheardem, 1 / 2 OpenMP threads (particle-steps/s) | " + " | ".join(cell(0, n) for n in SIZES) + " |",
-        "| Debian's LAMMPS, 1 / 2 MPI ranks, same scene | " + " | ".join(cell(1, n) for n in SIZES) + " |",
-        "| best sheardem / best LAMMPS | " + " | ".join(ratio_span(IN_A_ROW, n) for n in SIZES) + " |"])
+        "| sheardem, 1 / 2 OpenMP threads (particle-steps/s) | " + " | ".join(cell(runs, 0, n) for n in SIZES) + " |",
+        "| LAMMPS built from Debian's source (GRANULAR, OPENMP, OPT; -O3 -march=native), 1 / 2 MPI ranks, same "
+        "scene | " + " | ".join(cell(runs, 1, n) for n in SIZES) + " |",
+        "| best sheardem / best LAMMPS | " + " | ".join(ratio_span(IN_A_ROW, n) for n in SIZES) + " |",
+        "| without the energy budget (LAMMPS keeps none): sheardem 2 threads / LAMMPS 2 ranks | " +
+        " | ".join(f"{cell(nb, 0, n, (2,))} / {cell(nb, 1, n, (2,))} = {ratio_span(NO_BUDGET, n)}" for n in SIZES) + " |"])
 
 
 def ratio_span(runs, n):
@@ -161,7 +181,7 @@ def value(kind, args, fmt):
     production|N,THREADS|FIELD (the longest such run); deck_time|DECK|DT (DT a number or `deck`) ->
     the deck's time at the production speed."""
     if kind == "ratio":
-        runs = [r for r, _, _ in BENCH] if args[0] == "all" else args[0].split(",")
+        runs = [r for r, *_ in BENCH] if args[0] == "all" else args[0].split(",")
         return ratio_span(runs, int(args[1]))
     if kind == "production":
         n, threads = (int(x) for x in args[0].split(","))
