@@ -33,7 +33,7 @@ struct BenchRow {
   double near_per_particle = -1;      // the newton kernel's near owner slots / N (-1: not that kernel)
   std::int64_t near_selections = 0;   // near-slot selections in the timed steps
   double contacts_per_particle = 0;   // Z = 2 contacts / N
-  double bytes_per_particle = 0;      // device memory of System, lists, history, cells / N
+  double bytes_per_particle = 0;      // every sheardem View alive in the run's memory space / N (LiveViews)
   double spectrum_ms = -1;            // per sample (-1: not timed)
   double snapshot_ms = -1, checkpoint_ms = -1;
 };
