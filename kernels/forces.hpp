@@ -66,11 +66,4 @@ void compute_forces(const System<ExecSpace>& sys, NeighborList<ExecSpace>& list,
   model.visit([&](const auto& law) { compute_forces(sys, list, plan, box, law, opt, kernel, tail); });
 }
 
-// The gather shape alone (any backend; no plan).
-template <class ExecSpace, class LawOrModel>
-void compute_forces(const System<ExecSpace>& sys, NeighborList<ExecSpace>& list, const Box& box,
-                    const LawOrModel& law, const ForceOptions& opt) {
-  compute_forces(sys, list, HostPairPlan<ExecSpace>{}, box, law, opt, ForceKernel::gather);
-}
-
 }  // namespace sheardem

@@ -43,7 +43,6 @@ BENCH = [("before", "2026-12-15 18:34", "cfbc7b9", DEBIAN, "bench-2026-12-15-bef
          for i in (1, 2, 3)]
 IN_A_ROW = ["src1", "src2", "src3", "src4", "src5", "src6"]
 NO_BUDGET = ["nb1", "nb2", "nb3"]
-DEBIAN_IN_A_ROW = ["run4", "run5", "run6"]
 SIZES = (8192, 32768)
 META = {r: (w, c, lmp, f) for r, w, c, lmp, f in BENCH}
 

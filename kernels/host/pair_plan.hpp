@@ -10,7 +10,7 @@
 //    owned_begin(p + 1)); slot t is row slot_i(t)'s slot slot_q(t) - i capacity, partner slot_j(t),
 //    radii slot_ri(t), slot_rj(t). The springs' stream is mapped onto them (pair_springs.hpp).
 //  - the near selection and its travel bound: after a build the flat slots are every owner slot;
-//    keep_near then keeps only the near ones, in the same order: the pair's gap |r_ij| - reach
+//    select_near then keeps only the near ones, in the same order: the pair's gap |r_ij| - reach
 //    below the margin (the law's reach, physics/contact_law.hpp), or its spring not zero. A slot
 //    left out is apart with no spring, where the law gives exact zeros, so leaving it out changes
 //    no bit of any sum (a sum that starts at +0 and adds a +-0 is unchanged). It selects again
@@ -91,24 +91,29 @@ struct HostPairPlan {
 
   // A step's moves (after its drift, before its forces): a pair left out had a gap >= margin at
   // the selection; since then its gap shrank by at most twice the sum of the steps' largest moves
-  // |dr|max plus the shear's dgamma |dy| <= dgamma cutoff per step. Selected again once that bound
-  // reaches the margin, so no pair left out can touch. Returns whether it selected.
-  template <class Law>
-  bool keep_near(const System<ExecSpace>& sys, const Box& box, NeighborList<ExecSpace>& list, const Law& law,
-                 double step_move2, double dgamma, double cutoff, double skin) {
+  // |dr|max plus the shear's dgamma |dy| <= dgamma cutoff per step. Adds this step's bound and
+  // returns whether it reached the margin: then select_near must run before the forces, so that no
+  // pair left out can touch.
+  bool travelled(double step_move2, double dgamma, double cutoff) {
     if (!active()) return false;
-    const double travel = 2.0 * std::sqrt(step_move2) + dgamma * cutoff;
-    travel_ += travel;
-    if (travel_ < near_margin) return false;
+    step_travel_ = 2.0 * std::sqrt(step_move2) + dgamma * cutoff;
+    travel_ += step_travel_;
+    return !(travel_ < near_margin);
+  }
+
+  // The near slots selected again (after travelled() said so), with a margin of kNearSteps times
+  // the last step's bound unless a margin is fixed.
+  template <class Law>
+  void select_near(const System<ExecSpace>& sys, const Box& box, NeighborList<ExecSpace>& list, const Law& law,
+                   double skin) {
     // (between a floor, so that a still system does not select at every step, and the skin)
-    const double ahead = kNearSteps * travel, floor = 1e-3 * skin;
+    const double ahead = kNearSteps * step_travel_, floor = 1e-3 * skin;
     const double adaptive = ahead < floor ? floor : ahead < skin ? ahead : skin;
     const double margin = fixed_ >= 0.0 ? fixed_ : adaptive;
     if (!(margin < kNever)) flatten_owned_slots(sys, list, AllSlots{});
     else flatten_owned_slots(sys, list, NearSlot<Law>{sys.x, sys.y, sys.diameter, list.springs.rows(), box, law, margin});
     travel_ = 0.0;
     ++selections_;
-    return true;
   }
 
   // Which owner slots the flat slots hold: all (after a build), or the near ones: the pair's gap
@@ -199,6 +204,7 @@ struct HostPairPlan {
   static constexpr double kNearSteps = 100.0;  // (measured: docs/performance.md)
   double fixed_ = -1.0;                        // a fixed margin (tests); < 0: kNearSteps steps' travel
   double travel_ = kNever;                     // the near slots' bound since their selection
+  double step_travel_ = 0.0;                   // the last step's bound (travelled)
   std::int64_t selections_ = 0;
 };
 

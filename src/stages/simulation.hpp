@@ -268,13 +268,11 @@ class Simulation {
   // again, after this step's drift and before its forces, once the travel bound reaches their
   // margin. Returns whether it selected (charged to the list's stage).
   bool keep_near_slots(const DriftMaxima& moved) {
+    if (!plan_.travelled(moved.step2, run_.dgamma, run_.cutoff)) return false;
     Lap<ExecSpace> lap(profile_);
-    bool selected = false;
-    law_.visit([&](const auto& law) {
-      selected = plan_.keep_near(sys_, box_, list_, law, moved.step2, run_.dgamma, run_.cutoff, run_.skin);
-    });
-    if (selected) lap(&StageTimes::neighbors);
-    return selected;
+    law_.visit([&](const auto& law) { plan_.select_near(sys_, box_, list_, law, run_.skin); });
+    lap(&StageTimes::neighbors);
+    return true;
   }
 
   [[noreturn]] void fail(const std::string& what) const {
